@@ -1,0 +1,1 @@
+ealio_add_module(core PUBLIC_DEPS Eigen3::Eigen)

@@ -1,0 +1,1 @@
+ealio_add_module(degeneracy PUBLIC_DEPS ealio::core)

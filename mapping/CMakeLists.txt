@@ -1,0 +1,1 @@
+ealio_add_module(mapping PUBLIC_DEPS ealio::core)

@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One gtest executable per folder: test/<folder>/*_test.cc -> ealio_<folder>_tests, linked to
+# that folder's library (and through it the floors below) plus the few extra modules its tests
+# use to build realistic inputs.
+set(EALIO_TEST_EXTRA_factors ealio::mapping)
+set(EALIO_TEST_EXTRA_degeneracy ealio::factors ealio::mapping)
+set(EALIO_TEST_EXTRA_eval ealio::sim)
+foreach(_dir IN ITEMS ${EALIO_MODULES} apps)
+  file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*_test.cc")
+  if(NOT _srcs)
+    continue()
+  endif()
+  set(_exe ealio_${_dir}_tests)
+  add_executable(${_exe} ${_srcs})
+  if(TARGET ealio_lib_${_dir})
+    set(_libs ealio::${_dir} ${EALIO_TEST_EXTRA_${_dir}})
+  else()
+    set(_libs ealio::ealio)
+  endif()
+  target_link_libraries(${_exe} PRIVATE ${_libs} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${_exe} PRIVATE
+    EALIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EALIO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  ealio_set_target_properties(${_exe})
+  gtest_discover_tests(${_exe} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${_dir} TIMEOUT 900)
+endforeach()
+
+# A separate project builds against the installed tree with find_package(ealio).
+add_test(NAME consumer_find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DEALIO_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -DSANITIZERS=${EALIO_SANITIZERS}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer_find_package PROPERTIES LABELS consumer TIMEOUT 900)
