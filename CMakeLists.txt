@@ -60,4 +60,6 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/ealioConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES "${PROJECT_BINARY_DIR}/ealioConfig.cmake" "${PROJECT_BINARY_DIR}/ealioConfigVersion.cmake"
   cmake/EalioDependencies.cmake DESTINATION ${EALIO_CMAKE_DIR})
-install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ealio/config)
+if(EXISTS "${PROJECT_SOURCE_DIR}/config")
+  install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ealio/config)
+endif()
