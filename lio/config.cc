@@ -1,0 +1,190 @@
+#include "lio/config.h"
+
+#include <cmath>
+
+namespace ealio::lio {
+namespace {
+
+// A transform as `translation: [x, y, z]` and `rotation: [qx, qy, qz, qw]` under `key`.
+void ReadTransform(YamlReader& r, const std::string& key, Eigen::Isometry3d* T) {
+  Eigen::Vector3d t = T->translation();
+  std::vector<double> q;
+  r.Read(key + ".translation", &t);
+  if (r.Read(key + ".rotation", &q)) {
+    if (q.size() != 4)
+      throw ConfigError(r.name() + ": key '" + key + ".rotation' must be [qx, qy, qz, qw]");
+    const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
+    if (std::abs(quat.norm() - 1.0) > 1e-3) {
+      throw ConfigError(r.name() + ": key '" + key + ".rotation' is not a unit quaternion");
+    }
+    T->linear() = quat.normalized().toRotationMatrix();
+  }
+  T->translation() = t;
+}
+
+void ReadLoss(YamlReader& r, const std::string& key, factors::LossParams* loss) {
+  std::string type;
+  if (r.ReadChoice(key + ".type", {"none", "huber", "cauchy"}, &type)) {
+    loss->type = factors::LossTypeFromString(type);
+  }
+  r.Read(key + ".scale", &loss->scale);
+}
+
+void ReadInput(YamlReader& r, io::BagReaderParams* in) {
+  r.Read("input.lidar_topic", &in->lidar_topic);
+  std::string format;
+  if (r.ReadChoice("input.lidar_format", {"livox", "pointcloud2"}, &format)) {
+    in->lidar_format =
+        format == "livox" ? io::LidarFormat::kLivoxCustom : io::LidarFormat::kPointCloud2;
+  }
+  std::string time;
+  if (r.ReadChoice("input.point_time", {"auto", "velodyne", "ouster", "hesai", "livox", "none"},
+                   &time)) {
+    using io::TimeConvention;
+    const TimeConvention conv[] = {TimeConvention::kAuto,   TimeConvention::kVelodyne,
+                                   TimeConvention::kOuster, TimeConvention::kHesai,
+                                   TimeConvention::kLivox,  TimeConvention::kNone};
+    const char* names[] = {"auto", "velodyne", "ouster", "hesai", "livox", "none"};
+    for (int i = 0; i < 6; ++i) {
+      if (time == names[i]) in->cloud.time = conv[i];
+    }
+  }
+  r.Read("input.imu_topic", &in->imu_topic);
+  std::string unit;
+  if (r.ReadChoice("input.imu_acc_unit", {"g", "m/s2"}, &unit)) {
+    in->imu_acc_scale = unit == "g" ? io::kStandardGravity : 1.0;
+  }
+  r.Read("input.gt_topic", &in->gt_topic);
+  r.Read("input.start", &in->start);
+  r.Read("input.duration", &in->duration);
+}
+
+void ReadImu(YamlReader& r, OdometryParams* p) {
+  r.Read("imu.acc_noise", &p->imu.acc_noise);
+  r.Read("imu.gyro_noise", &p->imu.gyro_noise);
+  r.Read("imu.acc_bias_walk", &p->imu.acc_bias_walk);
+  r.Read("imu.gyro_bias_walk", &p->imu.gyro_bias_walk);
+  r.Read("imu.gravity", &p->imu.gravity);
+  r.Read("imu.max_gap", &p->max_imu_gap);
+  p->init.gravity = p->imu.gravity;
+  r.Read("init.duration", &p->init.duration);
+  r.Read("init.max_acc_std", &p->init.max_acc_std);
+  r.Read("init.max_gyro_std", &p->init.max_gyro_std);
+  r.Read("init.gravity_tolerance", &p->init.gravity_tolerance);
+}
+
+void ReadMapping(YamlReader& r, OdometryParams* p) {
+  r.Read("preprocess.min_range", &p->preprocess.min_range);
+  r.Read("preprocess.max_range", &p->preprocess.max_range);
+  r.Read("preprocess.voxel_size", &p->preprocess.voxel_size);
+  r.Read("preprocess.min_neighbors", &p->preprocess.min_neighbors);
+  r.Read("normals.radii", &p->normals.radii);
+  r.Read("normals.min_neighbors", &p->normals.min_neighbors);
+  r.Read("normals.max_angle_deg", &p->normals.max_angle_deg);
+  r.Read("normals.min_planarity", &p->normals.min_planarity);
+  r.Read("map.voxel_size", &p->map.voxel_size);
+  r.Read("map.capacity", &p->map.capacity);
+  r.Read("map.num_buckets", &p->map.num_buckets);
+  r.Read("map.max_points_per_voxel", &p->map.max_points_per_voxel);
+  r.Read("map.min_points_for_covariance", &p->map.min_points_for_covariance);
+  std::string rule;
+  if (r.ReadChoice("correspondence.gicp_rule", {"first_valid", "nearest_mean"}, &rule)) {
+    p->correspondence.gicp_rule = rule == "first_valid" ? mapping::GicpTargetRule::kFirstValid
+                                                        : mapping::GicpTargetRule::kNearestMean;
+  }
+  r.Read("correspondence.plane_k", &p->correspondence.plane_k);
+  r.Read("correspondence.plane_radius", &p->correspondence.plane_radius);
+  r.Read("correspondence.plane_max_residual", &p->correspondence.plane_max_residual);
+}
+
+void ReadEstimator(YamlReader& r, OdometryParams* p) {
+  EstimatorParams& e = p->estimator;
+  std::string mode;
+  if (r.ReadChoice("estimator.mode", {"baseline", "angle", "full"}, &mode))
+    e.mode = ParseMode(mode);
+  r.Read("estimator.window_size", &e.window_size);
+  r.Read("estimator.outer_iterations", &e.outer_iterations);
+  r.Read("estimator.solver_iterations", &e.solver_iterations);
+  r.Read("estimator.use_gicp", &e.use_gicp);
+  r.Read("estimator.use_point_to_plane", &e.use_point_to_plane);
+  r.Read("estimator.gicp_epsilon", &e.gicp.epsilon);
+  r.Read("estimator.gicp_weight", &e.gicp.weight);
+  r.Read("estimator.point_to_plane_weight", &e.point_to_plane_weight);
+  std::string angle;
+  if (r.ReadChoice("estimator.angle_type", {"paper", "cross"}, &angle)) {
+    e.angle.type = angle == "paper" ? factors::AngleResidualType::kPaperDot
+                                    : factors::AngleResidualType::kCross;
+  }
+  r.Read("estimator.angle_weight", &e.angle.weight);
+  ReadLoss(r, "estimator.gicp_loss", &e.gicp_loss);
+  ReadLoss(r, "estimator.point_to_plane_loss", &e.point_to_plane_loss);
+  ReadLoss(r, "estimator.angle_loss", &e.angle_loss);
+  r.Read("estimator.max_point_to_plane_distance", &e.max_point_to_plane_distance);
+  r.Read("estimator.max_gicp_distance", &e.max_gicp_distance);
+  r.Read("estimator.max_normal_angle_deg", &e.max_normal_angle_deg);
+  r.Read("estimator.min_correspondences", &e.min_correspondences);
+  r.Read("estimator.init_position_sigma", &e.init_position_sigma);
+  r.Read("estimator.init_attitude_sigma", &e.init_attitude_sigma);
+  r.Read("estimator.init_yaw_sigma", &e.init_yaw_sigma);
+  r.Read("estimator.init_velocity_sigma", &e.init_velocity_sigma);
+  r.Read("estimator.init_acc_bias_sigma", &e.init_acc_bias_sigma);
+  r.Read("estimator.init_gyro_bias_sigma", &e.init_gyro_bias_sigma);
+}
+
+void ReadDegeneracy(YamlReader& r, OdometryParams* p) {
+  r.Read("degeneracy.alpha", &p->degeneracy.alpha);
+  r.Read("degeneracy.gamma", &p->degeneracy.gamma);
+  r.Read("degeneracy.epsilon", &p->degeneracy.epsilon);
+  std::string mapping;
+  if (r.ReadChoice("degeneracy.score_mapping", {"observability", "literal", "log"}, &mapping)) {
+    p->degeneracy.mapping = mapping == "observability" ? degeneracy::ScoreMapping::kObservability
+                            : mapping == "literal"     ? degeneracy::ScoreMapping::kLiteral
+                                                   : degeneracy::ScoreMapping::kLogObservability;
+  }
+  r.Read("degeneracy.log_decades", &p->degeneracy.log_decades);
+  r.Read("degeneracy.hessian_point_to_plane", &p->hessian.use_point_to_plane);
+  r.Read("degeneracy.hessian_angle", &p->hessian.use_angle);
+  r.Read("degeneracy.hessian_gicp", &p->hessian.use_gicp);
+  r.Read("degeneracy.hessian_apply_loss", &p->hessian.apply_loss);
+  r.Read("map_update.tau_global", &p->map_update.tau_global);
+  r.Read("map_update.beta", &p->map_update.beta);
+  r.Read("map_update.protect_confidence", &p->map_update.protect_confidence);
+  r.Read("map_update.protect_margin", &p->map_update.protect_margin);
+  r.Read("map_update.max_consecutive_gated", &p->max_consecutive_gated);
+}
+
+Config FromReader(YamlReader& r) {
+  Config c;
+  r.Read("name", &c.name);
+  ReadInput(r, &c.input);
+  ReadTransform(r, "extrinsics.imu_lidar", &c.odometry.T_imu_lidar);
+  ReadTransform(r, "extrinsics.imu_gt", &c.T_imu_gt);
+  ReadImu(r, &c.odometry);
+  ReadMapping(r, &c.odometry);
+  ReadEstimator(r, &c.odometry);
+  ReadDegeneracy(r, &c.odometry);
+  r.CheckAllKeysUsed();
+  ApplyMode(c.odometry.estimator.mode, &c.odometry);
+  return c;
+}
+
+}  // namespace
+
+Mode ParseMode(const std::string& name) {
+  if (name == "baseline") return Mode::kBaseline;
+  if (name == "angle") return Mode::kAngle;
+  if (name == "full") return Mode::kFull;
+  throw ConfigError("unknown mode '" + name + "', expected baseline, angle or full");
+}
+
+Config LoadConfig(const std::string& path) {
+  YamlReader r(path);
+  return FromReader(r);
+}
+
+Config ParseConfig(const std::string& text, const std::string& name) {
+  YamlReader r(text, name);
+  return FromReader(r);
+}
+
+}  // namespace ealio::lio

@@ -1,0 +1,30 @@
+// The configuration file: the one place where YAML becomes the modules' parameter structs.
+// Every key is documented in config/*.yaml; an unknown key, a missing required key or a value
+// of the wrong type is a ConfigError naming the key and the file.
+#pragma once
+
+#include <string>
+
+#include "io/bag_reader.h"
+#include "lio/odometry_params.h"
+#include "lio/yaml_reader.h"
+
+namespace ealio::lio {
+
+struct Config {
+  std::string name;  // config.name, for reports
+  io::BagReaderParams input;
+  // Ground truth of another frame than the IMU (BotanicGarden: the VLP-16): T_imu_gt.
+  Eigen::Isometry3d T_imu_gt = Eigen::Isometry3d::Identity();
+  OdometryParams odometry;
+};
+
+// Throws ConfigError.
+Config LoadConfig(const std::string& path);
+// The same from YAML text (tests); `name` stands for the file in messages.
+Config ParseConfig(const std::string& text, const std::string& name);
+
+// "baseline", "angle" or "full"; throws ConfigError otherwise.
+Mode ParseMode(const std::string& name);
+
+}  // namespace ealio::lio

@@ -1,0 +1,108 @@
+// lio::Odometry, the public pipeline: feed it IMU samples and LiDAR scans in time order, get an
+// Estimate per scan. No file I/O happens inside.
+//
+// Per scan (the paper's Fig. 2): IMU propagation and preintegration to the scan end, undistortion
+// of every point to that time, downsampling with surface covariances and multi-radius normals,
+// the sliding-window solve against the voxel map, the degeneracy assessment of the solved
+// Hessian, and the (gated) map update.
+#pragma once
+
+#include <deque>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+#include "degeneracy/map_update_policy.h"
+#include "degeneracy/scan_report.h"
+#include "lio/imu_initializer.h"
+#include "lio/odometry_params.h"
+#include "lio/scan_preparation.h"
+#include "lio/sliding_window.h"
+#include "mapping/voxel_map.h"
+
+namespace ealio::lio {
+
+// Milliseconds spent per stage of one scan.
+struct StageTimings {
+  double undistort = 0.0;
+  double preprocess = 0.0;  // downsampling, covariances, normals
+  double associate = 0.0;
+  double solve = 0.0;
+  double degeneracy = 0.0;  // Hessian extraction and scores
+  double map = 0.0;
+  double marginalize = 0.0;
+  double total = 0.0;
+};
+
+struct Estimate {
+  double time = 0.0;  // the scan's end time; the state is of the IMU frame at that time
+  NavState state;
+  bool lidar_used = false;  // false: IMU prediction only (empty map, too few matches)
+  int points_raw = 0;
+  int points_filtered = 0;
+  int points_downsampled = 0;
+  int stable_normals = 0;
+  int gicp = 0;
+  int point_to_plane = 0;
+  int angle = 0;
+  int solver_iterations = 0;
+  bool solver_ok = true;
+  bool has_degeneracy = false;  // the report below is meaningful
+  degeneracy::ScanDegeneracyReport degeneracy;
+  bool inserted = false;       // the scan changed the map
+  bool forced_insert = false;  // inserted despite the gate (max_consecutive_gated)
+  std::size_t map_voxels = 0;
+  StageTimings timings;
+  std::vector<std::string> warnings;  // what went wrong with this scan's data, with times
+};
+
+class Odometry {
+ public:
+  using Callback = std::function<void(const Estimate&)>;
+
+  // Throws std::invalid_argument (or a module's error) for parameters out of range.
+  explicit Odometry(const OdometryParams& params);
+  ~Odometry();
+
+  // Estimates go to the callback if one is set, else they queue for Poll().
+  void SetCallback(Callback callback) { callback_ = std::move(callback); }
+  std::vector<Estimate> Poll();
+
+  // Measurements in time order per sensor. Out-of-order or non-finite samples are dropped
+  // with a warning. Processing happens as soon as the IMU covers a scan.
+  void AddImu(const ImuSample& sample);
+  void AddScan(const LidarScan& scan);
+
+  bool initialized() const { return estimator_.initialized(); }
+  const mapping::VoxelMap& map() const { return map_; }
+  const OdometryParams& params() const { return params_; }
+  // Warnings not tied to an estimate (before initialisation), oldest first; cleared on read.
+  std::vector<std::string> TakeWarnings();
+
+ private:
+  void ProcessReady();
+  Estimate ProcessScan(const LidarScan& scan);
+  std::vector<ImuSample> ImuCovering(double t0, double t1, std::vector<std::string>* warnings);
+  void UpdateMap(const std::vector<Eigen::Vector3d>& points_body, Estimate* estimate);
+  void Emit(Estimate estimate);
+  void Warn(std::string message);
+
+  OdometryParams params_;
+  ImuInitializer initializer_;
+  ScanPreparation preparation_;
+  SlidingWindowEstimator estimator_;
+  degeneracy::MapUpdatePolicy policy_;
+  mapping::VoxelMap map_;
+  std::deque<ImuSample> imu_;
+  std::deque<LidarScan> scans_;
+  std::optional<double> last_scan_end_;
+  int consecutive_gated_ = 0;
+  std::vector<std::string> pending_warnings_;
+  std::vector<Estimate> queue_;
+  Callback callback_;
+};
+
+}  // namespace ealio::lio

@@ -1,0 +1,85 @@
+// Every parameter of the odometry pipeline, as plain structs with their defaults. YAML is read
+// into them in one place, lio/config.cc.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "core/preintegration.h"
+#include "degeneracy/degeneracy_score.h"
+#include "degeneracy/map_update_policy.h"
+#include "factors/angle_factor.h"
+#include "factors/gicp_factor.h"
+#include "factors/lidar_hessian.h"
+#include "factors/loss.h"
+#include "lio/imu_initializer.h"
+#include "mapping/correspondence.h"
+#include "mapping/normals.h"
+#include "mapping/preprocess.h"
+#include "mapping/voxel_map.h"
+
+namespace ealio::lio {
+
+// The paper's ablation (Sec. IV-C), one switch:
+//   kBaseline  GICP + point-to-plane, plain map update (the iG-LIO-like reference)
+//   kAngle     + the normal-vector angle residual ("Ours (w/o Deg)")
+//   kFull      + the degeneracy-aware map update ("Ours (Full)")
+enum class Mode { kBaseline, kAngle, kFull };
+
+const char* ToString(Mode mode);
+
+struct EstimatorParams {
+  Mode mode = Mode::kFull;
+  // States carried from one scan to the next; the solve covers these plus the new one. 1 is
+  // the pure MAP update of the paper's eq. (1) with the IMU prior.
+  int window_size = 1;
+  int outer_iterations = 3;   // association + solve rounds per scan
+  int solver_iterations = 4;  // Levenberg-Marquardt iterations per round
+  bool use_gicp = true;
+  bool use_point_to_plane = true;
+  factors::GicpParams gicp;
+  double point_to_plane_weight = 20.0;  // 1/sigma: 5 cm of plane noise
+  factors::AngleParams angle{factors::AngleResidualType::kPaperDot, 20.0, 1e-6};
+  // Robust losses; with kNone the points of a type share one batched residual block.
+  factors::LossParams gicp_loss;
+  factors::LossParams point_to_plane_loss;
+  factors::LossParams angle_loss;
+  // Correspondences farther than these are outliers and not used.
+  double max_point_to_plane_distance = 0.5;  // m
+  double max_gicp_distance = 1.0;            // m, to the voxel mean
+  double max_normal_angle_deg = 30.0;        // scan normal vs map normal, for the angle term
+  // Below this many LiDAR correspondences the scan is not used (IMU only) and is reported.
+  int min_correspondences = 50;
+  // Initial prior (standard deviations) on the first state.
+  double init_position_sigma = 1e-3;   // m
+  double init_attitude_sigma = 1e-2;   // rad, roll and pitch from gravity
+  double init_yaw_sigma = 1e-3;        // rad: the yaw is a gauge freedom, fixed at 0
+  double init_velocity_sigma = 0.05;   // m/s, the platform starts still
+  double init_acc_bias_sigma = 0.1;    // m/s^2
+  double init_gyro_bias_sigma = 5e-3;  // rad/s
+};
+
+struct OdometryParams {
+  ImuNoiseParams imu;
+  ImuInitParams init;
+  Eigen::Isometry3d T_imu_lidar = Eigen::Isometry3d::Identity();
+  double max_imu_gap = 0.05;  // s: a larger gap between IMU samples is reported
+  mapping::PreprocessParams preprocess;
+  mapping::NormalParams normals;
+  mapping::VoxelMapParams map;
+  mapping::CorrespondenceParams correspondence;
+  EstimatorParams estimator;
+  degeneracy::DegeneracyParams degeneracy;
+  degeneracy::MapUpdateParams map_update;
+  factors::LidarHessianOptions hessian;
+  // In kFull, after this many consecutive gated scans the next one is inserted anyway, so a
+  // long degenerate stretch cannot starve the map while the platform moves on (ealio's choice;
+  // the paper does not say). 0 disables the override.
+  int max_consecutive_gated = 10;
+};
+
+// Applies the mode to the dependent switches (angle residual, map-update policy, Hessian).
+void ApplyMode(Mode mode, OdometryParams* params);
+
+}  // namespace ealio::lio

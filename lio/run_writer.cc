@@ -1,0 +1,166 @@
+#include "lio/run_writer.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "io/io_error.h"
+#include "io/pcd.h"
+
+namespace ealio::lio {
+namespace {
+
+// How often (seconds of data) summary.json is refreshed during a run.
+constexpr double kSummaryPeriod = 5.0;
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+std::string Fixed(double v, int digits = 3) {
+  std::ostringstream ss;
+  ss << std::fixed << std::setprecision(digits) << v;
+  return ss.str();
+}
+
+}  // namespace
+
+RunWriter::RunWriter(const std::string& dir, const RunInfo& info,
+                     const Eigen::Isometry3d& T_imu_out)
+    : dir_(dir),
+      info_(info),
+      T_imu_out_(T_imu_out),
+      trajectory_((std::filesystem::create_directories(dir), dir + "/trajectory.tum")) {
+  scans_.open(dir + "/scans.csv", std::ios::trunc);
+  if (!scans_) {
+    throw io::IoError(io::IoErrorCode::kWriteFailed, dir + "/scans.csv: cannot be created");
+  }
+  scans_ << CsvHeader() << '\n' << std::flush;
+  WriteSummary("running");
+}
+
+std::string RunWriter::CsvHeader() {
+  return "time,lidar_used,points_raw,points_filtered,points_downsampled,stable_normals,gicp,"
+         "point_to_plane,angle,solver_iterations,solver_ok,inserted,forced_insert,map_voxels," +
+         degeneracy::ScanReportCsvHeader() +
+         ",t_undistort_ms,t_preprocess_ms,t_associate_ms,t_solve_ms,t_degeneracy_ms,t_map_ms,"
+         "t_marginalize_ms,t_total_ms,warnings";
+}
+
+std::string RunWriter::CsvRow(const Estimate& e) {
+  std::ostringstream ss;
+  ss << std::setprecision(15) << e.time << ',' << e.lidar_used << ',' << e.points_raw << ','
+     << e.points_filtered << ',' << e.points_downsampled << ',' << e.stable_normals << ',' << e.gicp
+     << ',' << e.point_to_plane << ',' << e.angle << ',' << e.solver_iterations << ','
+     << e.solver_ok << ',' << e.inserted << ',' << e.forced_insert << ',' << e.map_voxels << ',';
+  if (e.has_degeneracy) {
+    ss << degeneracy::ScanReportCsvRow(e.degeneracy);
+  } else {  // an IMU-only scan has no assessment: empty fields, same count
+    const std::string header = degeneracy::ScanReportCsvHeader();
+    ss << std::string(std::count(header.begin(), header.end(), ','), ',');
+  }
+  const StageTimings& t = e.timings;
+  for (double v : {t.undistort, t.preprocess, t.associate, t.solve, t.degeneracy, t.map,
+                   t.marginalize, t.total}) {
+    ss << ',' << Fixed(v);
+  }
+  ss << ',' << e.warnings.size();
+  return ss.str();
+}
+
+void RunWriter::Add(const Estimate& e) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = e.state.q_world_imu.toRotationMatrix();
+  T.translation() = e.state.p_world_imu;
+  const Eigen::Isometry3d T_out = T * T_imu_out_;
+  trajectory_.Append({e.time, Eigen::Quaterniond(T_out.linear()), T_out.translation()});
+  scans_ << CsvRow(e) << '\n' << std::flush;
+  if (!scans_) throw io::IoError(io::IoErrorCode::kWriteFailed, dir_ + "/scans.csv: write failed");
+
+  if (totals_.empty()) first_time_ = e.time;
+  last_time_ = e.time;
+  totals_.push_back(e.timings.total);
+  for (auto [sum, v] : {std::pair{&sums_.undistort, e.timings.undistort},
+                        {&sums_.preprocess, e.timings.preprocess},
+                        {&sums_.associate, e.timings.associate},
+                        {&sums_.solve, e.timings.solve},
+                        {&sums_.degeneracy, e.timings.degeneracy},
+                        {&sums_.map, e.timings.map},
+                        {&sums_.marginalize, e.timings.marginalize},
+                        {&sums_.total, e.timings.total}}) {
+    *sum += v;
+  }
+  gated_ += e.has_degeneracy && e.degeneracy.gated;
+  forced_ += e.forced_insert;
+  imu_only_ += !e.lidar_used;
+  warnings_ += static_cast<int>(e.warnings.size());
+  if (e.time - last_summary_time_ >= kSummaryPeriod) {
+    last_summary_time_ = e.time;
+    WriteSummary("running");
+  }
+}
+
+void RunWriter::WriteSummary(const std::string& status, const std::vector<std::string>& notes) {
+  const double n = std::max<size_t>(1, totals_.size());
+  const double duration = last_time_ - first_time_;
+  std::ostringstream j;
+  j << "{\n  \"status\": " << JsonString(status) << ",\n  \"bag\": " << JsonString(info_.bag)
+    << ",\n  \"config\": " << JsonString(info_.config)
+    << ",\n  \"mode\": " << JsonString(info_.mode)
+    << ",\n  \"trajectory_frame\": " << JsonString(info_.frame)
+    << ",\n  \"window_size\": " << info_.window_size << ",\n  \"scans\": " << totals_.size()
+    << ",\n  \"duration_s\": " << Fixed(duration) << ",\n  \"gated_scans\": " << gated_
+    << ",\n  \"forced_inserts\": " << forced_ << ",\n  \"imu_only_scans\": " << imu_only_
+    << ",\n  \"warnings\": " << warnings_
+    << ",\n  \"time_ms\": {\"median\": " << Fixed(Percentile(totals_, 0.5))
+    << ", \"p99\": " << Fixed(Percentile(totals_, 0.99))
+    << ", \"max\": " << Fixed(Percentile(totals_, 1.0)) << "},\n  \"stage_mean_ms\": {"
+    << "\"undistort\": " << Fixed(sums_.undistort / n)
+    << ", \"preprocess\": " << Fixed(sums_.preprocess / n)
+    << ", \"associate\": " << Fixed(sums_.associate / n)
+    << ", \"solve\": " << Fixed(sums_.solve / n)
+    << ", \"degeneracy\": " << Fixed(sums_.degeneracy / n) << ", \"map\": " << Fixed(sums_.map / n)
+    << ", \"marginalize\": " << Fixed(sums_.marginalize / n)
+    << ", \"total\": " << Fixed(sums_.total / n) << "},\n  \"notes\": [";
+  for (size_t i = 0; i < notes.size(); ++i) j << (i ? ", " : "") << JsonString(notes[i]);
+  j << "]\n}\n";
+  // Write then rename, so a reader never sees half a file.
+  const std::string path = dir_ + "/summary.json", tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << j.str();
+    if (!out) throw io::IoError(io::IoErrorCode::kWriteFailed, tmp + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+void RunWriter::WriteMap(const mapping::VoxelMap& map) {
+  std::vector<io::PcdPoint> points;
+  map.ForEachVoxel([&](const mapping::Voxel& v) {
+    for (int i = 0; i < v.num_points; ++i) {
+      points.push_back({v.Point(i).cast<float>(), static_cast<float>(v.confidence)});
+    }
+  });
+  io::WritePcd(dir_ + "/map.pcd", points);
+}
+
+}  // namespace ealio::lio

@@ -1,0 +1,35 @@
+// Turns an undistorted scan into what the estimator matches: downsampled centroids with their
+// surface covariances (VSCE) and their multi-radius normals, in the IMU (body) frame.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "lio/sliding_window.h"
+#include "mapping/normals.h"
+#include "mapping/preprocess.h"
+
+namespace ealio::lio {
+
+struct PreparedScan {
+  BodyScan body;
+  mapping::PreprocessStats stats;
+  int stable_normals = 0;
+};
+
+class ScanPreparation {
+ public:
+  ScanPreparation(const mapping::PreprocessParams& preprocess, const mapping::NormalParams& normals,
+                  const Eigen::Isometry3d& T_imu_lidar);
+
+  // `points_lidar_end`: the scan's points in the LiDAR frame at the scan end time.
+  PreparedScan Prepare(double time, const std::vector<Eigen::Vector3d>& points_lidar_end) const;
+
+ private:
+  mapping::PreprocessParams preprocess_;
+  mapping::MultiRadiusNormalEstimator normals_;
+  Eigen::Isometry3d T_imu_lidar_;
+};
+
+}  // namespace ealio::lio

@@ -1,0 +1,299 @@
+#include "lio/sliding_window.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <ceres/ceres.h>
+
+#include "core/pose.h"
+#include "factors/marginalization_info.h"
+#include "factors/point_factor.h"
+#include "factors/point_to_plane_factor.h"
+
+namespace ealio::lio {
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+ceres::Problem::Options BorrowingProblemOptions() {
+  // Factors outlive a single problem (the prior, the summaries, the IMU factors), so the
+  // estimator owns every cost function, loss and manifold itself.
+  ceres::Problem::Options options;
+  options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  return options;
+}
+
+void WriteState(const NavState& s, double* pose, double* speed_bias) {
+  SetPose(s.p_world_imu, s.q_world_imu, pose);
+  Eigen::Map<Eigen::Matrix<double, 9, 1>> sb(speed_bias);
+  sb << s.v_world, s.bias_acc, s.bias_gyro;
+}
+
+}  // namespace
+
+NavState ToNavState(double time, const double* pose, const double* speed_bias) {
+  NavState s;
+  s.time = time;
+  s.p_world_imu = PosePosition(pose);
+  s.q_world_imu = PoseRotation(pose).normalized();
+  s.v_world = Eigen::Map<const Eigen::Vector3d>(speed_bias);
+  s.bias_acc = Eigen::Map<const Eigen::Vector3d>(speed_bias + 3);
+  s.bias_gyro = Eigen::Map<const Eigen::Vector3d>(speed_bias + 6);
+  return s;
+}
+
+// The LiDAR terms of one association round and the Ceres blocks made of them.
+struct SlidingWindowEstimator::LidarTerms {
+  std::vector<factors::GicpTerm> gicp;
+  std::vector<factors::PointToPlaneTerm> point_to_plane;
+  std::vector<factors::AngleTerm> angle;
+  std::vector<factors::AngleCrossTerm> angle_cross;
+
+  struct Block {
+    std::unique_ptr<ceres::CostFunction> cost;
+    std::unique_ptr<ceres::LossFunction> loss;
+  };
+  std::vector<Block> blocks;
+  factors::LidarResidualBlocks ids;
+
+  int count() const {
+    return static_cast<int>(gicp.size() + point_to_plane.size() + angle.size() +
+                            angle_cross.size());
+  }
+
+  // With no robust loss, all points of a type share one batched residual block (Ceres'
+  // per-block overhead dominates at thousands of points); a loss needs one block per point.
+  template <class Term>
+  void AddTo(ceres::Problem* problem, double* pose, const std::vector<Term>& terms,
+             const factors::LossParams& loss, std::vector<ceres::ResidualBlockId>* out) {
+    if (terms.empty()) return;
+    if (loss.type == factors::LossType::kNone) {
+      blocks.push_back({std::make_unique<factors::BatchFactor<Term>>(terms), nullptr});
+      out->push_back(problem->AddResidualBlock(blocks.back().cost.get(), nullptr, pose));
+      return;
+    }
+    for (const Term& term : terms) {
+      blocks.push_back({std::make_unique<factors::PointFactor<Term>>(term),
+                        std::unique_ptr<ceres::LossFunction>(factors::MakeLoss(loss))});
+      out->push_back(
+          problem->AddResidualBlock(blocks.back().cost.get(), blocks.back().loss.get(), pose));
+    }
+  }
+};
+
+SlidingWindowEstimator::SlidingWindowEstimator(const OdometryParams& params) : params_(params) {
+  if (params_.estimator.window_size < 1) {
+    throw std::invalid_argument("estimator.window_size must be at least 1");
+  }
+}
+
+SlidingWindowEstimator::~SlidingWindowEstimator() = default;
+
+void SlidingWindowEstimator::Initialize(const NavState& state) {
+  window_.clear();
+  State& s = window_.emplace_back();
+  s.time = state.time;
+  WriteState(state, s.pose, s.speed_bias);
+
+  const EstimatorParams& e = params_.estimator;
+  Eigen::Matrix<double, 15, 1> sigma;
+  sigma << Eigen::Vector3d::Constant(e.init_position_sigma), e.init_attitude_sigma,
+      e.init_attitude_sigma, e.init_yaw_sigma, Eigen::Vector3d::Constant(e.init_velocity_sigma),
+      Eigen::Vector3d::Constant(e.init_acc_bias_sigma),
+      Eigen::Vector3d::Constant(e.init_gyro_bias_sigma);
+  std::vector<factors::KeptBlock> blocks = {
+      {s.pose, kPoseSize, kPoseTangent, &pose_manifold_, {s.pose, s.pose + kPoseSize}},
+      {s.speed_bias,
+       kSpeedBiasSize,
+       kSpeedBiasSize,
+       nullptr,
+       {s.speed_bias, s.speed_bias + kSpeedBiasSize}}};
+  prior_ = std::make_unique<factors::MarginalizationFactor>(
+      std::move(blocks), Eigen::MatrixXd(sigma.cwiseInverse().asDiagonal()),
+      Eigen::VectorXd::Zero(15));
+}
+
+NavState SlidingWindowEstimator::Latest() const {
+  if (window_.empty()) throw std::logic_error("SlidingWindowEstimator: not initialised");
+  const State& s = window_.back();
+  return ToNavState(s.time, s.pose, s.speed_bias);
+}
+
+SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration,
+                                            const NavState& predicted, const BodyScan& scan,
+                                            const mapping::VoxelMap& map) {
+  if (window_.empty()) throw std::logic_error("SlidingWindowEstimator: not initialised");
+  State& s = window_.emplace_back();
+  s.time = scan.time;
+  WriteState(predicted, s.pose, s.speed_bias);
+  s.imu_from_previous = std::make_unique<factors::ImuFactor>(preintegration);
+
+  SolveReport report;
+  std::unique_ptr<LidarTerms> terms;
+  const int rounds = map.empty() ? 1 : std::max(1, params_.estimator.outer_iterations);
+  for (int round = 0; round < rounds; ++round) {
+    auto t0 = std::chrono::steady_clock::now();
+    terms = map.empty() ? nullptr : Associate(scan, map, s);
+    report.associate_ms += MsSince(t0);
+    if (terms && terms->count() < params_.estimator.min_correspondences) terms.reset();
+    Solve(&s, terms.get(), /*final_round=*/!terms || round + 1 == rounds, &report);
+    if (!terms) break;  // IMU only: nothing to re-associate
+  }
+  report.lidar_used = terms != nullptr;
+  if (terms) {
+    report.gicp = static_cast<int>(terms->gicp.size());
+    report.point_to_plane = static_cast<int>(terms->point_to_plane.size());
+    report.angle = static_cast<int>(terms->angle.size() + terms->angle_cross.size());
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  if (terms) SummarizeLidar(&s, *terms);
+  MarginalizeOldest();
+  report.marginalize_ms = MsSince(t0);
+  return report;
+}
+
+std::unique_ptr<SlidingWindowEstimator::LidarTerms> SlidingWindowEstimator::Associate(
+    const BodyScan& scan, const mapping::VoxelMap& map, const State& state) const {
+  const EstimatorParams& e = params_.estimator;
+  const bool use_angle = e.mode != Mode::kBaseline;
+  const Eigen::Matrix3d R = PoseRotation(state.pose).normalized().toRotationMatrix();
+  const Eigen::Vector3d t = PosePosition(state.pose);
+  const Eigen::Vector3d viewpoint = R * scan.sensor_origin + t;
+  const double cos_max_angle = std::cos(e.max_normal_angle_deg * M_PI / 180.0);
+  const mapping::CorrespondenceSearch search(map, params_.correspondence);
+  auto terms = std::make_unique<LidarTerms>();
+  for (size_t i = 0; i < scan.points.size(); ++i) {
+    const Eigen::Vector3d& p = scan.points[i];
+    const Eigen::Vector3d p_world = R * p + t;
+    try {
+      mapping::GicpTarget g;
+      if (e.use_gicp && scan.has_covariance[i] && search.FindGicpTarget(p_world, &g) &&
+          (p_world - g.mean).norm() < e.max_gicp_distance) {
+        terms->gicp.push_back(
+            factors::GicpTerm::Create(p, scan.covariances[i], g.mean, g.covariance, R, e.gicp));
+      }
+      mapping::PlaneTarget plane;
+      if (!(e.use_point_to_plane || use_angle) || !search.FindPlane(p_world, viewpoint, &plane) ||
+          std::abs(plane.SignedDistance(p_world)) > e.max_point_to_plane_distance) {
+        continue;
+      }
+      if (e.use_point_to_plane) {
+        terms->point_to_plane.push_back(factors::PointToPlaneTerm::Create(
+            p, plane.normal, plane.centroid, e.point_to_plane_weight));
+      }
+      if (use_angle && scan.stable_normal[i] &&
+          std::abs((R * scan.normals[i]).dot(plane.normal)) > cos_max_angle) {
+        const factors::AngleGeometry geometry({scan.normals[i], plane.normal}, R, e.angle);
+        if (e.angle.type == factors::AngleResidualType::kCross) {
+          terms->angle_cross.emplace_back(geometry);
+        } else {
+          terms->angle.emplace_back(geometry);
+        }
+      }
+    } catch (const std::invalid_argument&) {
+      // A degenerate correspondence (singular covariance, zero normal): not used.
+    }
+  }
+  return terms;
+}
+
+void SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool final_round,
+                                   SolveReport* report) {
+  auto t0 = std::chrono::steady_clock::now();
+  ceres::Problem problem(BorrowingProblemOptions());
+  for (State& s : window_) {
+    problem.AddParameterBlock(s.pose, kPoseSize, &pose_manifold_);
+    problem.AddParameterBlock(s.speed_bias, kSpeedBiasSize);
+  }
+  if (prior_) problem.AddResidualBlock(prior_.get(), nullptr, prior_->parameter_blocks());
+  for (size_t i = 1; i < window_.size(); ++i) {
+    State& a = window_[i - 1];
+    State& b = window_[i];
+    if (b.imu_from_previous) {
+      problem.AddResidualBlock(b.imu_from_previous.get(), nullptr, a.pose, a.speed_bias, b.pose,
+                               b.speed_bias);
+    }
+  }
+  for (State& s : window_) {
+    if (s.lidar_summary) {
+      problem.AddResidualBlock(s.lidar_summary.get(), nullptr, s.lidar_summary->parameter_blocks());
+    }
+  }
+  const EstimatorParams& e = params_.estimator;
+  if (terms) {
+    terms->blocks.clear();
+    terms->ids = {};
+    terms->AddTo(&problem, newest->pose, terms->gicp, e.gicp_loss, &terms->ids.gicp);
+    terms->AddTo(&problem, newest->pose, terms->point_to_plane, e.point_to_plane_loss,
+                 &terms->ids.point_to_plane);
+    terms->AddTo(&problem, newest->pose, terms->angle, e.angle_loss, &terms->ids.angle);
+    terms->AddTo(&problem, newest->pose, terms->angle_cross, e.angle_loss, &terms->ids.angle);
+  }
+
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  options.max_num_iterations = e.solver_iterations;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  std::vector<double> backup(newest->pose, newest->pose + kPoseSize);
+  ceres::Solve(options, &problem, &summary);
+  report->iterations += static_cast<int>(summary.iterations.size()) - 1;
+  if (!summary.IsSolutionUsable()) {
+    report->solver_ok = false;
+    std::copy(backup.begin(), backup.end(), newest->pose);
+  }
+  report->solve_ms += MsSince(t0);
+
+  if (terms && final_round) {
+    t0 = std::chrono::steady_clock::now();
+    factors::LidarHessianOptions h = params_.hessian;
+    h.use_angle = h.use_angle && e.mode != Mode::kBaseline;
+    h.angle_layout = e.angle.type == factors::AngleResidualType::kCross
+                         ? factors::AngleResidualLayout::kCross
+                         : factors::AngleResidualLayout::kDot;
+    h.angle_weight = e.angle.weight;
+    report->hessian = factors::ComputeLidarHessian(problem, newest->pose, terms->ids, h);
+    report->hessian_ms += MsSince(t0);
+  }
+}
+
+void SlidingWindowEstimator::SummarizeLidar(State* newest, const LidarTerms& terms) {
+  factors::MarginalizationInfo info;
+  info.SetManifold(newest->pose, &pose_manifold_);
+  for (const LidarTerms::Block& b : terms.blocks) {
+    info.AddResidualBlock(b.cost.get(), b.loss.get(), {newest->pose}, {});
+  }
+  newest->lidar_summary = info.Marginalize();
+}
+
+void SlidingWindowEstimator::MarginalizeOldest() {
+  if (static_cast<int>(window_.size()) <= params_.estimator.window_size) return;
+  State& old = window_[0];
+  State& next = window_[1];
+  factors::MarginalizationInfo info;
+  for (State& s : window_) info.SetManifold(s.pose, &pose_manifold_);
+  if (prior_) {
+    const std::vector<double*> blocks = prior_->parameter_blocks();
+    std::vector<int> drop;
+    for (size_t i = 0; i < blocks.size(); ++i) {
+      if (blocks[i] == old.pose || blocks[i] == old.speed_bias) drop.push_back(static_cast<int>(i));
+    }
+    info.AddResidualBlock(prior_.get(), nullptr, blocks, drop);
+  }
+  info.AddResidualBlock(next.imu_from_previous.get(), nullptr,
+                        {old.pose, old.speed_bias, next.pose, next.speed_bias}, {0, 1});
+  if (old.lidar_summary) {
+    info.AddResidualBlock(old.lidar_summary.get(), nullptr, {old.pose}, {0});
+  }
+  prior_ = info.Marginalize();
+  next.imu_from_previous.reset();
+  window_.pop_front();
+}
+
+}  // namespace ealio::lio

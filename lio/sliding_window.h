@@ -1,0 +1,95 @@
+// The sliding-window MAP estimator of one scan (the paper's eq. (1)): a Ceres problem over
+// the carried states and the new one, with IMU preintegration factors between consecutive
+// states, the marginalization prior on the oldest, a linearised summary of each carried
+// state's own LiDAR residuals, and GICP, point-to-plane and angle factors on the newest.
+//
+// After the solve the newest state's LiDAR residuals are summarised into a linear factor (so
+// their information stays when the next scan rebuilds the problem), and when more than
+// `window_size` states are held the oldest is marginalised by a Schur complement.
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "core/pose.h"
+#include "core/preintegration.h"
+#include "factors/imu_factor.h"
+#include "factors/lidar_hessian.h"
+#include "factors/marginalization_factor.h"
+#include "factors/pose_manifold.h"
+#include "lio/odometry_params.h"
+#include "mapping/correspondence.h"
+
+namespace ealio::lio {
+
+// A preprocessed scan in the IMU (body) frame at its end time.
+struct BodyScan {
+  double time = 0.0;
+  std::vector<Eigen::Vector3d> points;       // downsampled centroids
+  std::vector<Eigen::Matrix3d> covariances;  // VSCE, regularised; valid where has_covariance
+  std::vector<std::uint8_t> has_covariance;
+  std::vector<Eigen::Vector3d> normals;  // scan normals; valid where stable_normal
+  std::vector<std::uint8_t> stable_normal;
+  Eigen::Vector3d sensor_origin = Eigen::Vector3d::Zero();  // the LiDAR's origin, body frame
+};
+
+struct SolveReport {
+  int gicp = 0;  // correspondences of the last round
+  int point_to_plane = 0;
+  int angle = 0;
+  int iterations = 0;             // Levenberg-Marquardt iterations, all rounds
+  bool lidar_used = false;        // false: too few correspondences (or empty map): IMU only
+  bool solver_ok = true;          // false: Ceres reported a failure
+  factors::LidarHessian hessian;  // of the last round, at the solution
+  double associate_ms = 0.0;
+  double solve_ms = 0.0;
+  double hessian_ms = 0.0;
+  double marginalize_ms = 0.0;
+};
+
+class SlidingWindowEstimator {
+ public:
+  explicit SlidingWindowEstimator(const OdometryParams& params);
+  ~SlidingWindowEstimator();
+
+  // Starts the window at `state` with the initial prior of EstimatorParams.
+  void Initialize(const NavState& state);
+  bool initialized() const { return !window_.empty(); }
+
+  // The newest state of the window.
+  NavState Latest() const;
+  int window_states() const { return static_cast<int>(window_.size()); }
+
+  // Adds the state at scan.time, predicted from Latest() by `preintegration` (which must
+  // start at Latest().time), solves against `map` (the LiDAR terms are skipped while the map
+  // is empty), then summarises and marginalises.
+  SolveReport AddScan(const Preintegration& preintegration, const NavState& predicted,
+                      const BodyScan& scan, const mapping::VoxelMap& map);
+
+ private:
+  struct State {
+    double time = 0.0;
+    double pose[kPoseSize] = {0, 0, 0, 0, 0, 0, 1};
+    double speed_bias[kSpeedBiasSize] = {0};
+    std::unique_ptr<factors::ImuFactor> imu_from_previous;          // null for the oldest
+    std::unique_ptr<factors::MarginalizationFactor> lidar_summary;  // null when no LiDAR
+  };
+  struct LidarTerms;
+
+  std::unique_ptr<LidarTerms> Associate(const BodyScan& scan, const mapping::VoxelMap& map,
+                                        const State& state) const;
+  // One solve; on the final round also reads the LiDAR Hessian off the solved problem.
+  void Solve(State* newest, LidarTerms* terms, bool final_round, SolveReport* report);
+  void SummarizeLidar(State* newest, const LidarTerms& terms);
+  void MarginalizeOldest();
+
+  OdometryParams params_;
+  factors::PoseManifold pose_manifold_;
+  std::deque<State> window_;
+  std::unique_ptr<factors::MarginalizationFactor> prior_;
+};
+
+NavState ToNavState(double time, const double* pose, const double* speed_bias);
+
+}  // namespace ealio::lio

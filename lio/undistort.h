@@ -1,0 +1,46 @@
+// Motion compensation of a scan: every point is moved to the IMU frame at the scan's end
+// time by the IMU-propagated motion (forward propagation of the IMU, backward propagation of
+// the points, as in the paper's Fig. 2 and FAST-LIO).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "core/preintegration.h"
+#include "core/types.h"
+
+namespace ealio::lio {
+
+// The IMU poses between a start state and a later time, by preintegration.
+class ImuPropagation {
+ public:
+  // Integrates `samples` from start.time to t_end (samples must cover the interval).
+  ImuPropagation(const NavState& start, const std::vector<ImuSample>& samples, double t_end,
+                 const ImuNoiseParams& noise);
+
+  const Preintegration& preintegration() const { return preintegration_; }
+  // The predicted state at t_end.
+  const NavState& end() const { return end_; }
+  // T_world_imu at time t, interpolated between the integration steps (clamped to the range).
+  Eigen::Isometry3d PoseAt(double t) const;
+
+ private:
+  struct Stamped {
+    double time;
+    Eigen::Quaterniond q;
+    Eigen::Vector3d p;
+  };
+  Preintegration preintegration_;
+  std::vector<Stamped> poses_;
+  NavState end_;
+};
+
+// Points of `scan` in the LiDAR frame at the scan's end time, given the IMU motion during the
+// scan: p_end = T_lidar_imu * T_world_imu(t_end)^-1 * T_world_imu(t) * T_imu_lidar * p_lidar.
+// Only the motion relative to the end pose matters, so errors of the absolute pose cancel.
+std::vector<Eigen::Vector3d> UndistortScan(const LidarScan& scan, const ImuPropagation& motion,
+                                           const Eigen::Isometry3d& T_imu_lidar);
+
+}  // namespace ealio::lio

@@ -1,0 +1,82 @@
+#include "lio/undistort.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/so3.h"
+
+namespace ealio::lio {
+namespace {
+
+constexpr double kG = 9.80665;
+
+// A platform spinning in place about z at `rate` rad/s, with an exact IMU at 400 Hz.
+std::vector<ImuSample> SpinningImu(double rate, double duration) {
+  std::vector<ImuSample> out;
+  for (int k = 0; k <= static_cast<int>(duration * 400.0) + 1; ++k) {
+    out.push_back({k / 400.0, Eigen::Vector3d(0, 0, kG), Eigen::Vector3d(0, 0, rate)});
+  }
+  return out;
+}
+
+// A scan of the wall x = 5 (world) taken while spinning: per-point time across 0.1 s.
+LidarScan ScanOfWall(double rate, const Eigen::Isometry3d& T_imu_lidar) {
+  LidarScan scan;
+  scan.time_begin = 0.0;
+  scan.time_end = 0.1;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    const double t = 0.1 * i / (n - 1);
+    const double yaw = -0.5 + 1.0 * ((i * 37) % n) / n, pitch = -0.3 + 0.6 * ((i * 91) % n) / n;
+    Eigen::Isometry3d T_world_imu = Eigen::Isometry3d::Identity();
+    T_world_imu.linear() = so3::Exp(Eigen::Vector3d(0, 0, rate * t));
+    const Eigen::Isometry3d T_world_lidar = T_world_imu * T_imu_lidar;
+    const Eigen::Vector3d dir_lidar(std::cos(pitch) * std::cos(yaw),
+                                    std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+    const Eigen::Vector3d dir = T_world_lidar.linear() * dir_lidar;
+    const Eigen::Vector3d origin = T_world_lidar.translation();
+    const double range = (5.0 - origin.x()) / dir.x();
+    LidarPoint pt;
+    pt.time = t;
+    pt.p_lidar = (range * dir_lidar).cast<float>();
+    scan.points.push_back(pt);
+  }
+  return scan;
+}
+
+double MaxWallError(const std::vector<Eigen::Vector3d>& pts, const Eigen::Isometry3d& T) {
+  double worst = 0.0;
+  for (const auto& p : pts) worst = std::max(worst, std::abs((T * p).x() - 5.0));
+  return worst;
+}
+
+TEST(Undistort, SpinningScanOfAWallIsFlatAfterUndistortion) {
+  const double rate = 2.0;  // rad/s, a fast turn
+  Eigen::Isometry3d T_imu_lidar = Eigen::Isometry3d::Identity();
+  T_imu_lidar.translation() = Eigen::Vector3d(0.04165, 0.02326, -0.0284);
+  const LidarScan scan = ScanOfWall(rate, T_imu_lidar);
+  NavState start;
+  const ImuPropagation motion(start, SpinningImu(rate, 0.2), scan.time_end, ImuNoiseParams());
+  const Eigen::Isometry3d T_end = motion.PoseAt(scan.time_end);
+  EXPECT_NEAR(so3::Log(T_end.linear()).z(), rate * scan.time_end, 1e-9);
+
+  const std::vector<Eigen::Vector3d> fixed = UndistortScan(scan, motion, T_imu_lidar);
+  const Eigen::Isometry3d T_world_lidar_end = T_end * T_imu_lidar;
+  EXPECT_LT(MaxWallError(fixed, T_world_lidar_end), 1e-4);  // float storage: ~1e-6 m
+
+  std::vector<Eigen::Vector3d> raw;  // every point as if measured at the scan end
+  for (const auto& pt : scan.points) raw.push_back(pt.p_lidar.cast<double>());
+  EXPECT_GT(MaxWallError(raw, T_world_lidar_end), 0.3);
+}
+
+TEST(Undistort, PoseAtClampsOutsideTheInterval) {
+  NavState start;
+  start.p_world_imu = Eigen::Vector3d(1, 2, 3);
+  const ImuPropagation motion(start, SpinningImu(1.0, 0.2), 0.1, ImuNoiseParams());
+  EXPECT_LT((motion.PoseAt(-1.0).translation() - start.p_world_imu).norm(), 1e-12);
+  EXPECT_LT((motion.PoseAt(5.0).translation() - motion.end().p_world_imu).norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace ealio::lio
