@@ -33,8 +33,11 @@ inline Eigen::Map<const Eigen::Quaterniond> PoseRotation(const double* pose) {
 
 // Writes p and q into a 7-double pose block.
 inline void SetPose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q, double* pose) {
-  Eigen::Map<Eigen::Vector3d>(pose) = p;
-  Eigen::Map<Eigen::Quaterniond>(pose + 3) = q.normalized();
+  // Named maps: `Eigen::Map<Eigen::Vector3d>(pose) = p;` would declare a variable `pose`.
+  Eigen::Map<Eigen::Vector3d> position(pose);
+  Eigen::Map<Eigen::Quaterniond> rotation(pose + 3);
+  position = p;
+  rotation = q.normalized();
 }
 
 }  // namespace ealio

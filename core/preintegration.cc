@@ -71,7 +71,8 @@ void Preintegration::IntegrateMeasurement(double dt, const Vector3d& acc, const 
   Propagate(measurements_.back());
 }
 
-void Preintegration::IntegrateSamples(const std::vector<ImuSample>& samples, double t0, double t1) {
+void Preintegration::IntegrateSamples(const std::vector<ImuSample>& samples, double t0, double t1,
+                                      const std::function<void(double)>& after_step) {
   if (samples.size() < 2 || samples.front().time > t0 || samples.back().time < t1 || t1 < t0) {
     throw std::invalid_argument("Preintegration: samples do not cover the interval");
   }
@@ -86,6 +87,7 @@ void Preintegration::IntegrateSamples(const std::vector<ImuSample>& samples, dou
     const ImuSample s0 = interpolate(samples[k], samples[k + 1], a);
     const ImuSample s1 = interpolate(samples[k], samples[k + 1], b);
     IntegrateMeasurement(b - a, 0.5 * (s0.acc + s1.acc), 0.5 * (s0.gyro + s1.gyro));
+    if (after_step) after_step(b);
   }
 }
 

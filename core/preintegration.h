@@ -5,6 +5,7 @@
 //   [dp(0..2), dtheta(3..5), dv(6..8), db_a(9..11), db_g(12..14)].
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -47,7 +48,9 @@ class Preintegration {
   // Integrates the samples between t0 and t1: each interval between consecutive samples uses
   // the midpoint of its two samples; the ends are interpolated linearly. Samples must be
   // sorted by time and cover [t0, t1] (the first at or before t0, the last at or after t1).
-  void IntegrateSamples(const std::vector<ImuSample>& samples, double t0, double t1);
+  // `after_step`, if given, is called with the time reached after every step.
+  void IntegrateSamples(const std::vector<ImuSample>& samples, double t0, double t1,
+                        const std::function<void(double)>& after_step = nullptr);
 
   // Re-integrates every stored measurement with new linearisation biases.
   void Repropagate(const Eigen::Vector3d& bias_acc, const Eigen::Vector3d& bias_gyro);

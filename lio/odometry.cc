@@ -25,6 +25,8 @@ std::string AtTime(double t) {
 
 // Scans wait for the IMU to cover them; this many waiting means the IMU stream is missing.
 constexpr size_t kMaxWaitingScans = 50;
+// Scans that enter the map whatever their solve, to start it.
+constexpr int kBootstrapScans = 5;
 
 }  // namespace
 
@@ -182,8 +184,12 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   e.timings.degeneracy = MsSince(t0) + report.hessian_ms;
 
   t0 = Clock::now();
-  // An IMU-only scan is not trusted to extend a map that exists; the first scan starts it.
-  if (report.lidar_used || map_.empty()) UpdateMap(prepared.body.points, &e);
+  // An IMU-only scan is not trusted to extend a grown map; the first scans build it (one
+  // downsampled scan holds too few points per voxel for planes and covariances).
+  if (report.lidar_used || bootstrap_scans_ < kBootstrapScans) {
+    UpdateMap(prepared.body.points, &e);
+    ++bootstrap_scans_;
+  }
   e.map_voxels = map_.size();
   e.timings.map = MsSince(t0);
   e.timings.total = MsSince(t_start);

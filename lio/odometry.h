@@ -77,6 +77,8 @@ class Odometry {
   void AddScan(const LidarScan& scan);
 
   bool initialized() const { return estimator_.initialized(); }
+  // States the sliding window carries between scans (at most estimator.window_size).
+  int window_states() const { return estimator_.window_states(); }
   const mapping::VoxelMap& map() const { return map_; }
   const OdometryParams& params() const { return params_; }
   // Warnings not tied to an estimate (before initialisation), oldest first; cleared on read.
@@ -100,6 +102,7 @@ class Odometry {
   std::deque<LidarScan> scans_;
   std::optional<double> last_scan_end_;
   int consecutive_gated_ = 0;
+  int bootstrap_scans_ = 0;  // scans inserted so far, up to the bootstrap count
   std::vector<std::string> pending_warnings_;
   std::vector<Estimate> queue_;
   Callback callback_;

@@ -30,6 +30,8 @@ PreparedScan ScanPreparation::Prepare(double time,
     b.normals.push_back(R * normals[i].normal);
   }
   b.has_covariance = pre.has_covariance;
+  out.map_points.reserve(pre.filtered.size());
+  for (const Eigen::Vector3d& p : pre.filtered) out.map_points.push_back(T_imu_lidar_ * p);
   b.stable_normal.resize(n);
   for (size_t i = 0; i < n; ++i) {
     b.stable_normal[i] = normals[i].is_stable_plane ? 1 : 0;

@@ -14,6 +14,9 @@ namespace ealio::lio {
 
 struct PreparedScan {
   BodyScan body;
+  // The finite, in-range points at full resolution, body frame: what enters the map, so that
+  // even a map made of one scan holds enough points per voxel for planes and covariances.
+  std::vector<Eigen::Vector3d> map_points;
   mapping::PreprocessStats stats;
   int stable_normals = 0;
 };

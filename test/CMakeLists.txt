@@ -7,6 +7,7 @@ include(GoogleTest)
 set(EALIO_TEST_EXTRA_factors ealio::mapping)
 set(EALIO_TEST_EXTRA_degeneracy ealio::factors ealio::mapping)
 set(EALIO_TEST_EXTRA_eval ealio::sim)
+set(EALIO_TEST_EXTRA_lio ealio::sim ealio::eval)
 foreach(_dir IN ITEMS ${EALIO_MODULES} apps)
   file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*_test.cc")
   if(NOT _srcs)
@@ -25,6 +26,18 @@ foreach(_dir IN ITEMS ${EALIO_MODULES} apps)
   ealio_set_target_properties(${_exe})
   gtest_discover_tests(${_exe} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${_dir} TIMEOUT 900)
 endforeach()
+
+# Tests that run the command-line tools need them built first.
+if(EALIO_BUILD_APPS)
+  foreach(_pair IN ITEMS "eval:ealio_eval" "io:ealio_bag_info" "sim:ealio_sim" "apps:ealio_run")
+    string(REPLACE ":" ";" _pair "${_pair}")
+    list(GET _pair 0 _dir)
+    list(GET _pair 1 _app)
+    if(TARGET ealio_${_dir}_tests AND TARGET ${_app})
+      add_dependencies(ealio_${_dir}_tests ${_app})
+    endif()
+  endforeach()
+endif()
 
 # A separate project builds against the installed tree with find_package(ealio).
 add_test(NAME consumer_find_package

@@ -1,0 +1,49 @@
+// Prints a summary of a ROS1 bag, like `rosbag info`, with LiDAR statistics.
+//   ealio_bag_info --bag PATH
+#include <cstdio>
+
+#include <gflags/gflags.h>
+
+#include "io/bag_info.h"
+#include "io/io_error.h"
+
+DEFINE_string(bag, "", "the ROS1 bag (format 2.0) to summarise");
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage("ealio_bag_info --bag PATH");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  if (FLAGS_bag.empty()) {
+    std::fprintf(stderr, "ealio_bag_info: --bag PATH is required\n");
+    return 2;
+  }
+  try {
+    const ealio::io::BagInfo info = ealio::io::ReadBagInfo(FLAGS_bag);
+    std::printf("path:      %s\n", info.path.c_str());
+    std::printf("size:      %.1f MB%s\n", info.size_bytes / 1e6,
+                info.indexed ? "" : " (no index: read sequentially)");
+    std::printf("start:     %.6f\nend:       %.6f\nduration:  %.3f s\nmessages:  %llu\n",
+                info.begin, info.end, info.end - info.begin,
+                static_cast<unsigned long long>(info.messages));
+    std::printf("topics:\n");
+    for (const auto& t : info.topics) {
+      std::printf("  %-24s %8llu msgs  %-30s", t.topic.c_str(),
+                  static_cast<unsigned long long>(t.count), t.type.c_str());
+      if (t.count > 1) std::printf(" %.1f Hz", (t.count - 1) / std::max(t.last - t.first, 1e-9));
+      std::printf("\n");
+      if (t.lidar) {
+        std::printf("    points/scan min %llu mean %.1f max %llu; point-time span %.4f..%.4f s",
+                    static_cast<unsigned long long>(t.points_min), t.points_mean,
+                    static_cast<unsigned long long>(t.points_max), t.span_min, t.span_max);
+        if (t.scans_without_point_time) {
+          std::printf(" (%llu scans without per-point time)",
+                      static_cast<unsigned long long>(t.scans_without_point_time));
+        }
+        std::printf("\n");
+      }
+    }
+  } catch (const ealio::io::IoError& e) {
+    std::fprintf(stderr, "ealio_bag_info: %s: %s\n", ealio::io::ToString(e.code()), e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,92 @@
+// ealio_sim: generates a simulated LiDAR-inertial sequence (bag in BotanicGarden's layout,
+// ground_truth.tum, meta.yaml).
+//   ealio_sim --scene garden --sensor avia --duration 120 --seed 1 --out runs/garden
+//   ealio_sim --suite default --sequence long_tunnel --out runs/long_tunnel
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <gflags/gflags.h>
+
+#include "sim/scene_loader.h"
+#include "sim/sequence.h"
+#include "sim/suite.h"
+
+DEFINE_string(scene, "", "scene name (config/scenes/NAME.yaml) or path to a scene .yaml");
+DEFINE_string(trajectory, "", "trajectory of the scene (default: its first)");
+DEFINE_string(sensor, "avia", "avia | mid360 | vlp16 | avia+vlp16");
+DEFINE_double(duration, 60.0, "seconds, including the static start");
+DEFINE_uint64(seed, 1, "seed of the sensor noise and vibration");
+DEFINE_double(speed, 0.0, "cruise speed in m/s (0: the trajectory's)");
+DEFINE_string(style, "", "wheeled | handheld (empty: the trajectory's)");
+DEFINE_bool(noise, true, "simulate sensor noise and IMU biases");
+DEFINE_string(suite, "", "suite name or path; with --sequence, generates that entry");
+DEFINE_string(sequence, "", "sequence of --suite to generate");
+DEFINE_bool(list, false, "list the sequences of --suite and exit");
+DEFINE_string(config_dir, "", "directory with scenes/ and suites/ (default: the installed one)");
+DEFINE_string(out, "", "output directory (created)");
+
+namespace {
+
+void Progress(double fraction) {
+  const int width = 40;
+  const int filled = static_cast<int>(fraction * width + 0.5);
+  std::fprintf(stderr, "\r[%s%s] %3d%%", std::string(filled, '#').c_str(),
+               std::string(width - filled, ' ').c_str(), static_cast<int>(fraction * 100 + 0.5));
+  if (fraction >= 1.0) std::fprintf(stderr, "\n");
+}
+
+int Run() {
+  const std::string config_dir =
+      FLAGS_config_dir.empty() ? ealio::sim::DefaultConfigDir() : FLAGS_config_dir;
+  ealio::sim::SequenceSpec spec;
+  if (!FLAGS_suite.empty()) {
+    const ealio::sim::Suite suite = ealio::sim::LoadSuite(FLAGS_suite, config_dir);
+    if (FLAGS_list) {
+      for (const auto& s : suite.sequences) {
+        std::printf("%d %-14s %-10s %-6s %5.0f s  %s\n", s.difficulty, s.name.c_str(),
+                    s.scene.c_str(), s.sensor.c_str(), s.duration, s.why.c_str());
+      }
+      return 0;
+    }
+    if (FLAGS_sequence.empty()) throw std::invalid_argument("--suite needs --sequence or --list");
+    spec = ealio::sim::FindSequence(suite, FLAGS_sequence);
+  } else {
+    if (FLAGS_scene.empty()) throw std::invalid_argument("give --scene NAME or --suite");
+    spec.name = FLAGS_scene;
+    spec.scene = FLAGS_scene;
+    spec.trajectory = FLAGS_trajectory;
+    spec.sensor = FLAGS_sensor;
+    spec.duration = FLAGS_duration;
+    spec.seed = FLAGS_seed;
+    spec.speed = FLAGS_speed;
+    spec.style = FLAGS_style;
+  }
+  spec.noise = FLAGS_noise;
+  if (FLAGS_out.empty()) throw std::invalid_argument("give --out DIR");
+  std::fprintf(stderr, "ealio_sim: %s (scene %s, %s, %.0f s, seed %llu) -> %s\n", spec.name.c_str(),
+               spec.scene.c_str(), spec.sensor.c_str(), spec.duration,
+               static_cast<unsigned long long>(spec.seed), FLAGS_out.c_str());
+  const ealio::sim::SequenceOutput out =
+      ealio::sim::GenerateSequence(spec, FLAGS_out, config_dir, Progress);
+  std::fprintf(
+      stderr, "wrote %s (%llu scans, %llu points, %llu IMU samples), %s, %s\n", out.bag.c_str(),
+      static_cast<unsigned long long>(out.scans), static_cast<unsigned long long>(out.points),
+      static_cast<unsigned long long>(out.imu_samples), out.ground_truth.c_str(), out.meta.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage(
+      "ealio_sim --scene NAME --sensor avia --duration 120 --seed 1 --out DIR\n"
+      "       ealio_sim --suite default --sequence NAME --out DIR");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  try {
+    return Run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nealio_sim: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,67 @@
+#include "degeneracy/map_update_policy.h"
+
+#include <string>
+
+#include "degeneracy/degeneracy_error.h"
+
+namespace ealio::degeneracy {
+namespace {
+
+void RequireUnit(double value, const std::string& name) {
+  if (!(value >= 0.0 && value <= 1.0)) {
+    throw DegeneracyError(name + " = " + std::to_string(value) + " is outside [0, 1]");
+  }
+}
+
+}  // namespace
+
+MapUpdateParams RecommendedMapUpdateParams(ScoreMapping mapping, MapUpdateMode mode) {
+  MapUpdateParams p;
+  p.mode = mode;
+  switch (mapping) {
+    case ScoreMapping::kObservability:
+      break;  // the struct defaults
+    case ScoreMapping::kLogObservability:
+      p.tau_global = 0.70;
+      p.protect_confidence = 0.80;
+      p.protect_margin = 0.10;
+      break;
+    case ScoreMapping::kLiteral:
+      p.tau_global = 0.0;
+      p.protect_confidence = 1.0;
+      p.protect_margin = 1.0;
+      break;
+  }
+  return p;
+}
+
+MapUpdatePolicy::MapUpdatePolicy(const MapUpdateParams& params) : params_(params) {
+  RequireUnit(params.tau_global, "MapUpdateParams.tau_global");
+  RequireUnit(params.beta, "MapUpdateParams.beta");
+  RequireUnit(params.protect_confidence, "MapUpdateParams.protect_confidence");
+  RequireUnit(params.protect_margin, "MapUpdateParams.protect_margin");
+}
+
+bool MapUpdatePolicy::FrameAccepted(double s_deg) const {
+  RequireUnit(s_deg, "s_deg");
+  if (params_.mode == MapUpdateMode::kPlain) return true;
+  return !(s_deg < params_.tau_global);  // eq. (16)
+}
+
+VoxelVerdict MapUpdatePolicy::Decide(const std::optional<double>& existing_confidence,
+                                     double s_deg) const {
+  if (existing_confidence) RequireUnit(*existing_confidence, "voxel confidence");
+  if (!FrameAccepted(s_deg)) {
+    return {VoxelVerdict::Action::kRefuse, existing_confidence.value_or(0.0)};
+  }
+  // A new voxel, or the fresh voxel that replaces a collided one: q_v = s_deg.
+  if (!existing_confidence) return {VoxelVerdict::Action::kInsert, s_deg};
+  const double q = *existing_confidence;
+  if (params_.mode == MapUpdateMode::kDegeneracyAware && q >= params_.protect_confidence &&
+      q - s_deg > params_.protect_margin) {
+    return {VoxelVerdict::Action::kRefuse, q};  // protection: keep the better voxel intact
+  }
+  return {VoxelVerdict::Action::kInsert, params_.beta * q + (1.0 - params_.beta) * s_deg};  // (17)
+}
+
+}  // namespace ealio::degeneracy

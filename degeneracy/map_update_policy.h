@@ -1,0 +1,81 @@
+// The degeneracy-guided voxel map update of the paper's Sec. III-C-2, as a pure policy: it
+// decides, it does not own the map. The pipeline drives mapping::VoxelMap::Insert with a lambda
+// that calls Decide for each voxel touched by a scan; degeneracy/ does not include mapping/,
+// hence the plain types here.
+//
+// Rules (degeneracy-aware mode):
+//   frame gate (eq. 16)   s_deg < tau_global: the scan is not inserted at all.
+//   new voxel             q_v = s_deg. A hash collision is handled by the map, which drops the
+//                         old voxel and asks for a new one, so a replaced voxel also starts at
+//                         q_v = s_deg (paper, rule 1).
+//   more points (eq. 17)  q_v <- beta q_v + (1 - beta) s_deg.
+//   protection            an existing voxel with q_v >= protect_confidence is not diluted by a
+//                         scan much worse than it: refused when q_v - s_deg > protect_margin.
+//                         The paper's "allowing updates only when incoming measurements are
+//                         sufficiently reliable" names the aim, not the rule; this is ealio's
+//                         choice. A refused voxel keeps its points and its q_v.
+// Plain mode (the iG-LIO-like baseline and the "w/o Deg" ablation): every scan and every point is
+// inserted; q_v is still tracked with the same arithmetic, so the two modes differ only in what
+// they refuse.
+//
+// Thresholds live on the scale of the score mapping. The struct defaults suit the default score
+// (ScoreMapping::kObservability, alpha = 0.5, gamma = 0.7), where s_deg is in (0.56, 1] for
+// well-aligned normals: the ray-cast test scenes score about 0.76 (closed room), 0.58 (corridor)
+// and 0.56 (single plane), and tau_global = 0.62 passes a scan only if, roughly, both blocks have
+// kappa below ~5. RecommendedMapUpdateParams gives consistent thresholds for each mapping.
+#pragma once
+
+#include <optional>
+
+#include "degeneracy/degeneracy_score.h"
+
+namespace ealio::degeneracy {
+
+enum class MapUpdateMode { kPlain, kDegeneracyAware };
+
+struct MapUpdateParams {
+  MapUpdateMode mode = MapUpdateMode::kDegeneracyAware;
+  double tau_global = 0.62;          // eq. (16)
+  double beta = 0.8;                 // eq. (17): weight kept by the old confidence
+  double protect_confidence = 0.68;  // a voxel at or above this is protected ...
+  double protect_margin = 0.05;      // ... from scans scoring more than this below it
+};
+
+struct VoxelVerdict {
+  enum class Action { kInsert, kRefuse };
+  Action action = Action::kInsert;
+  double confidence = 0.0;  // the voxel's q_v after this scan (unchanged when refused)
+};
+
+// Thresholds consistent with a score mapping at alpha = 0.5, gamma = 0.7 (checked on the test
+// scenes: the room passes, the corridor and the plane are gated):
+//   kObservability     tau 0.62, protect q >= 0.68 against scans more than 0.05 below;
+//   kLogObservability  tau 0.70, protect q >= 0.80 against scans more than 0.10 below;
+//   kLiteral           tau 0 and no protection: the printed eq. (11) gives the well-conditioned
+//                      scans the LOW scores, so no gate in the paper's direction (s < tau drops
+//                      the scan) is meaningful; the map update is left open.
+MapUpdateParams RecommendedMapUpdateParams(ScoreMapping mapping,
+                                           MapUpdateMode mode = MapUpdateMode::kDegeneracyAware);
+
+class MapUpdatePolicy {
+ public:
+  // Throws DegeneracyError naming the field if a parameter is out of range.
+  explicit MapUpdatePolicy(const MapUpdateParams& params = {});
+
+  // Eq. (16): whether a scan with this score may enter the map at all. Always true in plain
+  // mode. Throws DegeneracyError if s_deg is not in [0, 1].
+  bool FrameAccepted(double s_deg) const;
+
+  // The verdict for one voxel touched by a scan: existing_confidence is the voxel's q_v, or empty
+  // for a voxel about to be created (including a collision replacement). Refuses everything of
+  // a gated scan, so a decider that calls only Decide is enough. Throws DegeneracyError if
+  // s_deg or the confidence is not in [0, 1].
+  VoxelVerdict Decide(const std::optional<double>& existing_confidence, double s_deg) const;
+
+  const MapUpdateParams& params() const { return params_; }
+
+ private:
+  MapUpdateParams params_;
+};
+
+}  // namespace ealio::degeneracy

@@ -1,0 +1,294 @@
+#include "io/bag_format.h"
+
+#include <bzlib.h>
+#include <roslz4/lz4s.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "io/io_error.h"
+
+namespace ealio::io {
+namespace {
+
+constexpr char kMagic[] = "#ROSBAG V2.0\n";
+constexpr size_t kMagicSize = sizeof(kMagic) - 1;
+constexpr std::uint32_t kMaxHeader = 1u << 26;  // no real record header comes near this
+constexpr std::uint8_t kOpMessage = 0x02, kOpBagHeader = 0x03, kOpIndex = 0x04, kOpChunk = 0x05,
+                       kOpChunkInfo = 0x06, kOpConnection = 0x07;
+
+using Fields = std::map<std::string, std::string>;
+
+std::string At(const std::string& path, std::uint64_t offset) {
+  return "bag '" + path + "' at byte " + std::to_string(offset);
+}
+
+template <typename T>
+T Le(const void* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));  // the bag format and the host are little-endian
+  return v;
+}
+
+template <typename T>
+T FieldAs(const Fields& f, const char* name, const std::string& where) {
+  const auto it = f.find(name);
+  if (it == f.end() || it->second.size() != sizeof(T)) {
+    throw IoError(IoErrorCode::kCorrupt, where + ": record field '" + name + "' missing or bad");
+  }
+  return Le<T>(it->second.data());
+}
+
+std::uint64_t TimeNs(const Fields& f, const std::string& where) {
+  const std::uint64_t t = FieldAs<std::uint64_t>(f, "time", where);
+  return (t & 0xffffffffu) * 1000000000ull + (t >> 32);  // sec u32 then nsec u32
+}
+
+// Parses "len name=value" fields; returns false if they do not tile the buffer exactly.
+bool ParseFields(const std::uint8_t* p, std::uint32_t n, Fields* out) {
+  out->clear();
+  std::uint32_t pos = 0;
+  while (pos < n) {
+    if (n - pos < 4) return false;
+    const std::uint32_t len = Le<std::uint32_t>(p + pos);
+    pos += 4;
+    if (len > n - pos) return false;
+    const std::string field(reinterpret_cast<const char*>(p + pos), len);
+    const auto eq = field.find('=');
+    if (eq == std::string::npos) return false;
+    (*out)[field.substr(0, eq)] = field.substr(eq + 1);
+    pos += len;
+  }
+  return true;
+}
+
+std::uint8_t Op(const Fields& f, const std::string& where) {
+  return FieldAs<std::uint8_t>(f, "op", where);
+}
+
+std::uint64_t FileSize(std::ifstream& in) {
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::uint64_t>(in.tellg());
+  in.seekg(0);
+  return size;
+}
+
+// One top-level record header, read from the stream. Returns false at a clean end of file;
+// throws kTruncated if the file ends inside the record, kCorrupt if the header is garbage.
+bool ReadRecordHeader(std::ifstream& in, std::uint64_t file_size, const std::string& path,
+                      Fields* fields, std::uint32_t* data_len) {
+  const auto offset = static_cast<std::uint64_t>(in.tellg());
+  if (offset == file_size) return false;
+  const std::string where = At(path, offset);
+  if (file_size - offset < 4)
+    throw IoError(IoErrorCode::kTruncated, where + ": file ends in a record");
+  std::uint8_t len4[4];
+  in.read(reinterpret_cast<char*>(len4), 4);
+  const std::uint32_t header_len = Le<std::uint32_t>(len4);
+  if (header_len > kMaxHeader) throw IoError(IoErrorCode::kCorrupt, where + ": bad record length");
+  if (file_size - offset - 4 < header_len + 4ull) {
+    throw IoError(IoErrorCode::kTruncated, where + ": file ends inside a record header");
+  }
+  std::vector<std::uint8_t> header(header_len);
+  in.read(reinterpret_cast<char*>(header.data()), header_len);
+  in.read(reinterpret_cast<char*>(len4), 4);
+  *data_len = Le<std::uint32_t>(len4);
+  if (!ParseFields(header.data(), header_len, fields) || fields->count("op") == 0) {
+    throw IoError(IoErrorCode::kCorrupt, where + ": record header does not parse");
+  }
+  if (file_size - offset - 8 - header_len < *data_len) {
+    throw IoError(IoErrorCode::kTruncated, where + ": file ends inside a record's data (" +
+                                               std::to_string(*data_len) + " bytes announced)");
+  }
+  return true;
+}
+
+std::vector<std::uint8_t> Decompress(const std::string& compression, std::uint32_t size,
+                                     std::vector<std::uint8_t>& data, const std::string& where) {
+  if (compression == "none") {
+    if (data.size() != size) throw IoError(IoErrorCode::kCorrupt, where + ": chunk size mismatch");
+    return std::move(data);
+  }
+  std::vector<std::uint8_t> out(size);
+  unsigned int out_size = size;
+  bool ok = false;
+  if (compression == "bz2") {
+    ok = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &out_size,
+                                    reinterpret_cast<char*>(data.data()),
+                                    static_cast<unsigned int>(data.size()), 0, 0) == BZ_OK;
+  } else if (compression == "lz4") {
+    ok = roslz4_buffToBuffDecompress(reinterpret_cast<char*>(data.data()),
+                                     static_cast<unsigned int>(data.size()),
+                                     reinterpret_cast<char*>(out.data()), &out_size) == ROSLZ4_OK;
+  } else {
+    throw IoError(IoErrorCode::kCorrupt,
+                  where + ": unknown chunk compression '" + compression + "'");
+  }
+  if (!ok || out_size != size) {
+    throw IoError(IoErrorCode::kCorrupt, where + ": " + compression + " chunk does not decompress");
+  }
+  return out;
+}
+
+}  // namespace
+
+void CheckBagMagic(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(IoErrorCode::kFileMissing, "cannot open bag '" + path + "'");
+  char head[kMagicSize] = {};
+  in.read(head, kMagicSize);
+  const std::string got(head, static_cast<size_t>(in.gcount()));
+  if (got.rfind("#ROSBAG V", 0) != 0) {
+    throw IoError(IoErrorCode::kNotABag, "'" + path + "' is not a ROS bag (no #ROSBAG header)");
+  }
+  if (got != kMagic) {
+    const std::string version =
+        got.substr(9, got.find('\n') == std::string::npos ? std::string::npos : got.find('\n') - 9);
+    throw IoError(IoErrorCode::kBadVersion,
+                  "bag '" + path + "' has version " + version + "; only 2.0 is supported");
+  }
+}
+
+BagLayout InspectBagLayout(const std::string& path) {
+  BagLayout layout;
+  std::ifstream in(path, std::ios::binary);
+  layout.file_size = FileSize(in);
+  in.seekg(kMagicSize);
+  try {
+    Fields f;
+    std::uint32_t data_len = 0;
+    std::uint32_t chunk_infos = 0;
+    while (ReadRecordHeader(in, layout.file_size, path, &f, &data_len)) {
+      const std::string where = At(path, static_cast<std::uint64_t>(in.tellg()));
+      if (Op(f, where) == kOpChunkInfo) ++chunk_infos;
+      if (Op(f, where) == kOpBagHeader) {
+        layout.index_pos = FieldAs<std::uint64_t>(f, "index_pos", where);
+        layout.chunk_count = FieldAs<std::uint32_t>(f, "chunk_count", where);
+      }
+      in.seekg(data_len, std::ios::cur);
+    }
+    layout.complete = layout.index_pos != 0 && layout.index_pos < layout.file_size &&
+                      chunk_infos == layout.chunk_count;
+    if (!layout.complete) layout.problem = "the bag has no index";
+  } catch (const IoError& e) {
+    layout.problem = e.what();
+  }
+  return layout;
+}
+
+BagRecordScanner::BagRecordScanner(const std::string& path)
+    : path_(path), in_(path, std::ios::binary) {
+  CheckBagMagic(path);
+  file_size_ = FileSize(in_);
+  in_.seekg(kMagicSize);
+}
+
+bool BagRecordScanner::Next(RawBagMessage* msg) {
+  while (pending_.empty()) {
+    if (done_ || !ReadTopLevelRecord()) {
+      done_ = true;
+      return false;
+    }
+  }
+  *msg = std::move(pending_.front());
+  pending_.pop_front();
+  return true;
+}
+
+bool BagRecordScanner::ReadTopLevelRecord() {
+  const auto offset = static_cast<std::uint64_t>(in_.tellg());
+  Fields f;
+  std::uint32_t data_len = 0;
+  if (!ReadRecordHeader(in_, file_size_, path_, &f, &data_len)) {
+    if (index_pos_ == 0) missing_index_ = true;
+    if (index_pos_ != 0 && (index_pos_ >= file_size_ || chunk_infos_ < chunk_count_)) {
+      throw IoError(IoErrorCode::kTruncated, "bag '" + path_ + "' ends at byte " +
+                                                 std::to_string(file_size_) +
+                                                 " before the end of its index");
+    }
+    return false;
+  }
+  std::vector<std::uint8_t> data(data_len);
+  in_.read(reinterpret_cast<char*>(data.data()), data_len);
+  const std::string where = At(path_, offset);
+  switch (Op(f, where)) {
+    case kOpBagHeader:
+      index_pos_ = FieldAs<std::uint64_t>(f, "index_pos", where);
+      chunk_count_ = FieldAs<std::uint32_t>(f, "chunk_count", where);
+      break;
+    case kOpChunk:
+      ParseChunk(f["compression"], FieldAs<std::uint32_t>(f, "size", where), data, offset);
+      break;
+    case kOpConnection:
+      AddConnection(f, data, offset);
+      break;
+    case kOpChunkInfo:
+      ++chunk_infos_;
+      break;
+    case kOpIndex:
+      break;
+    default:
+      throw IoError(IoErrorCode::kCorrupt, where + ": unexpected record op");
+  }
+  return true;
+}
+
+void BagRecordScanner::ParseChunk(const std::string& compression, std::uint32_t size,
+                                  std::vector<std::uint8_t>& data, std::uint64_t offset) {
+  const std::string where = At(path_, offset);
+  const std::vector<std::uint8_t> buf = Decompress(compression, size, data, where);
+  std::vector<RawBagMessage> messages;
+  size_t pos = 0;
+  Fields f;
+  while (pos < buf.size()) {
+    if (buf.size() - pos < 4)
+      throw IoError(IoErrorCode::kCorrupt, where + ": chunk record overruns");
+    const std::uint32_t header_len = Le<std::uint32_t>(buf.data() + pos);
+    if (header_len > buf.size() - pos - 4 || buf.size() - pos - 4 - header_len < 4 ||
+        !ParseFields(buf.data() + pos + 4, header_len, &f) || f.count("op") == 0) {
+      throw IoError(IoErrorCode::kCorrupt, where + ": chunk record header does not parse");
+    }
+    const size_t data_pos = pos + 8 + header_len;
+    const std::uint32_t data_len = Le<std::uint32_t>(buf.data() + data_pos - 4);
+    if (data_len > buf.size() - data_pos) {
+      throw IoError(IoErrorCode::kCorrupt, where + ": chunk record data overruns the chunk");
+    }
+    const std::vector<std::uint8_t> record(buf.begin() + data_pos,
+                                           buf.begin() + data_pos + data_len);
+    const std::uint8_t op = Op(f, where);
+    if (op == kOpConnection) {
+      AddConnection(f, record, offset);
+    } else if (op == kOpMessage) {
+      const auto conn = connections_.find(FieldAs<std::uint32_t>(f, "conn", where));
+      if (conn == connections_.end()) {
+        throw IoError(IoErrorCode::kCorrupt, where + ": message of an unknown connection");
+      }
+      messages.push_back(RawBagMessage{&conn->second, TimeNs(f, where), record});
+    } else {
+      throw IoError(IoErrorCode::kCorrupt, where + ": unexpected record op inside a chunk");
+    }
+    pos = data_pos + data_len;
+  }
+  std::stable_sort(
+      messages.begin(), messages.end(),
+      [](const RawBagMessage& a, const RawBagMessage& b) { return a.time_ns < b.time_ns; });
+  for (RawBagMessage& m : messages) pending_.push_back(std::move(m));
+}
+
+void BagRecordScanner::AddConnection(const Fields& header, const std::vector<std::uint8_t>& data,
+                                     std::uint64_t offset) {
+  const std::string where = At(path_, offset);
+  Fields conn;
+  if (!ParseFields(data.data(), static_cast<std::uint32_t>(data.size()), &conn)) {
+    throw IoError(IoErrorCode::kCorrupt, where + ": connection record does not parse");
+  }
+  BagConnection c;
+  c.id = FieldAs<std::uint32_t>(header, "conn", where);
+  c.topic = header.count("topic") ? header.at("topic") : conn["topic"];
+  c.type = conn["type"];
+  c.md5sum = conn["md5sum"];
+  c.definition = conn["message_definition"];
+  connections_.emplace(c.id, std::move(c));  // std::map nodes are stable for the pointers
+}
+
+}  // namespace ealio::io

@@ -1,0 +1,67 @@
+#include "io/bag_info.h"
+
+#include <algorithm>
+#include <map>
+
+#include "io/bag_source.h"
+#include "io/message_decode.h"
+
+namespace ealio::io {
+namespace {
+
+void AddScan(const LidarScan& scan, bool has_time, TopicInfo* t) {
+  const std::uint64_t n = scan.points.size();
+  const double span = scan.time_end - scan.time_begin;
+  const bool first = t->points_max == 0 && t->points_min == 0 && t->points_mean == 0.0;
+  t->points_min = first ? n : std::min(t->points_min, n);
+  t->points_max = std::max(t->points_max, n);
+  t->span_min = first ? span : std::min(t->span_min, span);
+  t->span_max = std::max(t->span_max, span);
+  t->points_mean += static_cast<double>(n);  // a sum until the end of the pass
+  if (!has_time) ++t->scans_without_point_time;
+}
+
+}  // namespace
+
+BagInfo ReadBagInfo(const std::string& path) {
+  BagInfo info;
+  info.path = path;
+  auto source = OpenBagSource(path, {}, SourceWindow{});
+  info.indexed = source->indexed();
+  std::map<std::string, TopicInfo> topics;
+  SourceMessage msg;
+  while (source->Next(&msg)) {
+    const double t = static_cast<double>(msg.time_ns) * 1e-9;
+    TopicInfo& ti = topics[msg.connection->topic];
+    if (ti.count == 0) {
+      ti.topic = msg.connection->topic;
+      ti.type = msg.connection->type;
+      ti.first = t;
+    }
+    ++ti.count;
+    ti.last = std::max(ti.last, t);
+    info.begin = info.messages == 0 ? t : std::min(info.begin, t);
+    info.end = std::max(info.end, t);
+    ++info.messages;
+    const std::string what = "bag '" + path + "' topic " + ti.topic;
+    std::uint64_t dropped = 0;
+    if (ti.type == DataTypeName(MessageType::kLivoxCustom)) {
+      ti.lidar = true;
+      AddScan(DecodeLivoxCloud(DecodeLivox(msg.data, what), what, &dropped), true, &ti);
+    } else if (ti.type == DataTypeName(MessageType::kPointCloud2)) {
+      ti.lidar = true;
+      CloudDecodeStats stats;
+      const LidarScan scan = DecodeCloud(DecodePointCloud2(msg.data, what), {}, what, &stats);
+      AddScan(scan, stats.has_point_time, &ti);
+    }
+  }
+  for (auto& [name, ti] : topics) {
+    if (ti.lidar) ti.points_mean /= static_cast<double>(ti.count);
+    info.topics.push_back(ti);
+  }
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  info.size_bytes = static_cast<std::uint64_t>(in.tellg());
+  return info;
+}
+
+}  // namespace ealio::io

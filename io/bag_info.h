@@ -1,0 +1,40 @@
+// A summary of a bag like `rosbag info`, plus LiDAR statistics (points per scan, span of the
+// per-point times), read in one streaming pass.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ealio::io {
+
+struct TopicInfo {
+  std::string topic;
+  std::string type;
+  std::uint64_t count = 0;
+  double first = 0.0;  // record times, seconds
+  double last = 0.0;
+  // LiDAR topics (CustomMsg, PointCloud2) only.
+  bool lidar = false;
+  std::uint64_t points_min = 0;
+  std::uint64_t points_max = 0;
+  double points_mean = 0.0;
+  double span_min = 0.0;  // per-point time span within a scan, seconds
+  double span_max = 0.0;
+  std::uint64_t scans_without_point_time = 0;
+};
+
+struct BagInfo {
+  std::string path;
+  std::uint64_t size_bytes = 0;
+  bool indexed = true;
+  double begin = 0.0;
+  double end = 0.0;
+  std::uint64_t messages = 0;
+  std::vector<TopicInfo> topics;  // sorted by name
+};
+
+// Throws IoError like BagReader for a bad bag (after reading what precedes the damage).
+BagInfo ReadBagInfo(const std::string& path);
+
+}  // namespace ealio::io

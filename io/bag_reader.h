@@ -1,0 +1,76 @@
+// Streams the IMU, LiDAR and ground-truth messages of a ROS1 bag as ealio types, in time
+// order, one message at a time (the bag is never loaded whole). No ROS header is needed to
+// use it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+#include "io/point_cloud.h"
+
+namespace ealio::io {
+
+enum class LidarFormat { kLivoxCustom, kPointCloud2 };
+
+constexpr double kStandardGravity = 9.80665;  // m/s^2 per g
+
+struct BagReaderParams {
+  std::string lidar_topic = "/livox/lidar";  // empty: no LiDAR
+  LidarFormat lidar_format = LidarFormat::kLivoxCustom;
+  CloudDecodeParams cloud;               // PointCloud2 only: the per-point time field
+  std::string imu_topic = "/livox/imu";  // empty: no IMU
+  double imu_acc_scale = 1.0;            // kStandardGravity for an IMU reporting g (BMI088)
+  std::string gt_topic;                  // geometry_msgs/PoseStamped; empty: none
+  double start = 0.0;                    // seconds after the bag's first message
+  double duration = 0.0;                 // <= 0: to the end
+};
+
+enum class BagMessageKind { kImu, kLidar, kPose };
+
+struct BagMessage {
+  BagMessageKind kind = BagMessageKind::kImu;
+  std::string topic;
+  double stamp = 0.0;  // bag record time, seconds
+  ImuSample imu;       // kImu
+  LidarScan scan;      // kLidar
+  StampedPose pose;    // kPose
+};
+
+struct BagStats {
+  std::uint64_t imu = 0;
+  std::uint64_t scans = 0;
+  std::uint64_t poses = 0;
+  std::uint64_t points = 0;                    // kept
+  std::uint64_t points_dropped_nonfinite = 0;  // NaN/inf coordinates
+  std::uint64_t scans_without_point_time = 0;  // taken as instantaneous at header.stamp
+  bool indexed = true;  // false: read sequentially (no usable index), in file order
+};
+
+class BagReader {
+ public:
+  // Opens the bag and checks every configured topic. Throws IoError: kFileMissing,
+  // kNotABag, kBadVersion, kCorrupt, kTopicMissing (listing the topics the bag has),
+  // kWrongType. A bag without usable index is read sequentially: its topics are checked as
+  // they appear, and a configured topic never seen throws kTopicMissing at the end.
+  BagReader(const std::string& path, const BagReaderParams& params);
+  ~BagReader();
+  BagReader(const BagReader&) = delete;
+  BagReader& operator=(const BagReader&) = delete;
+
+  // The next message, or false at the end. Damage throws IoError (kTruncated, kCorrupt,
+  // kBadMessage) after every complete message before it has been returned.
+  bool Next(BagMessage* msg);
+
+  const BagStats& stats() const;
+  // Non-fatal findings, each once (a cloud without per-point time, a bag without index).
+  const std::vector<std::string>& warnings() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ealio::io

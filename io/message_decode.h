@@ -1,0 +1,28 @@
+// Serialized ROS messages (as stored in a bag) to ealio types. The interface is ROS-free;
+// the implementation uses Debian's message headers and roscpp_serialization.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+#include "io/livox_message.h"
+#include "io/point_cloud.h"
+
+namespace ealio::io {
+
+enum class MessageType { kImu, kPointCloud2, kLivoxCustom, kPoseStamped, kOdometry };
+
+// ROS datatype name ("sensor_msgs/Imu") and md5sum of a supported type.
+const char* DataTypeName(MessageType type);
+const char* Md5Sum(MessageType type);
+
+// Each throws IoError(kCorrupt) naming `what` if the bytes do not deserialize (too short,
+// or an array longer than the message).
+ImuSample DecodeImu(std::vector<std::uint8_t>& bytes, double acc_scale, const std::string& what);
+StampedPose DecodePose(std::vector<std::uint8_t>& bytes, const std::string& what);
+RawCloud DecodePointCloud2(std::vector<std::uint8_t>& bytes, const std::string& what);
+LivoxCloud DecodeLivox(std::vector<std::uint8_t>& bytes, const std::string& what);
+
+}  // namespace ealio::io

@@ -1,0 +1,28 @@
+// Point-cloud maps as binary PCD files (PCL's pcl::PointXYZI layout: x y z intensity
+// float32), readable by pcl_viewer, CloudCompare and PCL's loaders.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/types.h"
+
+namespace ealio::io {
+
+struct PcdPoint {
+  Eigen::Vector3f p = Eigen::Vector3f::Zero();
+  float intensity = 0.0f;
+};
+
+// Writes (truncates) a binary PCD. Throws IoError(kWriteFailed) naming the file.
+void WritePcd(const std::string& path, const std::vector<PcdPoint>& points);
+// The points of a scan, in its LiDAR frame.
+void WritePcd(const std::string& path, const LidarScan& scan);
+
+// Reads a PCD with at least x y z (intensity 0 if absent). Throws IoError(kFileMissing) or
+// IoError(kBadFormat).
+std::vector<PcdPoint> ReadPcd(const std::string& path);
+
+}  // namespace ealio::io

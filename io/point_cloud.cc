@@ -1,0 +1,280 @@
+#include "io/point_cloud.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "io/io_error.h"
+
+namespace ealio::io {
+namespace {
+
+// Where and how one field is read; offset < 0 means the field is absent.
+struct FieldReader {
+  int offset = -1;
+  FieldType type = FieldType::kFloat32;
+  bool present() const { return offset >= 0; }
+};
+
+template <typename T>
+double Load(const std::uint8_t* p, bool swap) {
+  std::uint8_t bytes[sizeof(T)];
+  std::memcpy(bytes, p, sizeof(T));
+  if (swap) std::reverse(bytes, bytes + sizeof(T));
+  T v;
+  std::memcpy(&v, bytes, sizeof(T));
+  return static_cast<double>(v);
+}
+
+double ReadValue(const std::uint8_t* point, const FieldReader& f, bool swap) {
+  const std::uint8_t* p = point + f.offset;
+  switch (f.type) {
+    case FieldType::kInt8:
+      return Load<std::int8_t>(p, swap);
+    case FieldType::kUint8:
+      return Load<std::uint8_t>(p, swap);
+    case FieldType::kInt16:
+      return Load<std::int16_t>(p, swap);
+    case FieldType::kUint16:
+      return Load<std::uint16_t>(p, swap);
+    case FieldType::kInt32:
+      return Load<std::int32_t>(p, swap);
+    case FieldType::kUint32:
+      return Load<std::uint32_t>(p, swap);
+    case FieldType::kFloat32:
+      return Load<float>(p, swap);
+    case FieldType::kFloat64:
+      return Load<double>(p, swap);
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+const CloudField* FindField(const RawCloud& cloud, const std::string& name) {
+  for (const CloudField& f : cloud.fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+FieldReader MakeReader(const RawCloud& cloud, const CloudField& f, const std::string& what) {
+  const int size = FieldTypeSize(f.type);
+  if (size == 0) {
+    throw IoError(IoErrorCode::kBadMessage, what + ": field '" + f.name +
+                                                "' has unknown datatype " +
+                                                std::to_string(static_cast<int>(f.type)));
+  }
+  if (f.offset + static_cast<std::uint64_t>(size) > cloud.point_step) {
+    throw IoError(IoErrorCode::kBadMessage,
+                  what + ": field '" + f.name + "' at offset " + std::to_string(f.offset) +
+                      " lies outside point_step " + std::to_string(cloud.point_step));
+  }
+  return FieldReader{static_cast<int>(f.offset), f.type};
+}
+
+// The first of `names` present in the cloud, or an absent reader.
+FieldReader Optional(const RawCloud& cloud, std::initializer_list<const char*> names,
+                     const std::string& what) {
+  for (const char* name : names) {
+    if (const CloudField* f = FindField(cloud, name)) return MakeReader(cloud, *f, what);
+  }
+  return {};
+}
+
+struct TimeSpec {
+  FieldReader reader;
+  std::string name;
+  double scale = 1.0;  // to seconds
+  bool absolute = false;
+};
+
+bool IsFloat(FieldType t) { return t == FieldType::kFloat32 || t == FieldType::kFloat64; }
+bool IsInteger(FieldType t) { return !IsFloat(t) && FieldTypeSize(t) > 0; }
+
+// Resolves the per-point time field of one convention; returns false if its field is
+// absent, throws if it is present with a type the convention does not define.
+bool ResolveConvention(const RawCloud& cloud, TimeConvention c, const std::string& what,
+                       TimeSpec* spec) {
+  struct Rule {
+    TimeConvention convention;
+    const char* name;
+    bool want_float;
+    double scale;
+    bool absolute;
+  };
+  static const Rule kRules[] = {
+      {TimeConvention::kVelodyne, "time", true, 1.0, false},
+      {TimeConvention::kOuster, "t", false, 1e-9, false},
+      {TimeConvention::kHesai, "timestamp", true, 1.0, true},
+      {TimeConvention::kLivox, "offset_time", false, 1e-9, false},
+  };
+  for (const Rule& r : kRules) {
+    if (r.convention != c) continue;
+    const CloudField* f = FindField(cloud, r.name);
+    if (!f) return false;
+    const bool ok = r.want_float ? IsFloat(f->type) : IsInteger(f->type);
+    if (!ok) {
+      throw IoError(IoErrorCode::kBadMessage,
+                    what + ": time field '" + f->name + "' has unsupported datatype " +
+                        std::to_string(static_cast<int>(f->type)) + " for its convention");
+    }
+    *spec = TimeSpec{MakeReader(cloud, *f, what), r.name, r.scale, r.absolute};
+    return true;
+  }
+  return false;
+}
+
+TimeSpec ResolveTime(const RawCloud& cloud, const CloudDecodeParams& params,
+                     const std::string& what) {
+  TimeSpec spec;
+  switch (params.time) {
+    case TimeConvention::kNone:
+      return spec;
+    case TimeConvention::kCustom: {
+      const CloudField* f = FindField(cloud, params.time_field);
+      if (!f) {
+        throw IoError(IoErrorCode::kBadMessage,
+                      what + ": configured time field '" + params.time_field + "' is absent");
+      }
+      return TimeSpec{MakeReader(cloud, *f, what), f->name, params.time_scale,
+                      params.time_absolute};
+    }
+    case TimeConvention::kAuto:
+      for (TimeConvention c : {TimeConvention::kVelodyne, TimeConvention::kOuster,
+                               TimeConvention::kHesai, TimeConvention::kLivox}) {
+        if (ResolveConvention(cloud, c, what, &spec)) return spec;
+      }
+      return spec;
+    default:
+      if (!ResolveConvention(cloud, params.time, what, &spec)) {
+        throw IoError(IoErrorCode::kBadMessage,
+                      what + ": the configured time convention's field is absent");
+      }
+      return spec;
+  }
+}
+
+FieldReader Required(const RawCloud& cloud, const char* name, const std::string& what) {
+  const CloudField* f = FindField(cloud, name);
+  if (!f) {
+    throw IoError(IoErrorCode::kBadMessage,
+                  what + ": PointCloud2 has no '" + std::string(name) + "' field");
+  }
+  return MakeReader(cloud, *f, what);
+}
+
+void CheckSizes(const RawCloud& cloud, const std::string& what) {
+  const std::uint64_t row_bytes = static_cast<std::uint64_t>(cloud.width) * cloud.point_step;
+  if (cloud.height > 1 && cloud.row_step < row_bytes) {
+    throw IoError(IoErrorCode::kBadMessage,
+                  what + ": row_step " + std::to_string(cloud.row_step) + " < width * point_step");
+  }
+  const std::uint64_t stride = cloud.height > 1 ? cloud.row_step : row_bytes;
+  const std::uint64_t need = cloud.height == 0 ? 0 : stride * (cloud.height - 1) + row_bytes;
+  if (cloud.data.size() < need) {
+    throw IoError(IoErrorCode::kBadMessage, what + ": data has " +
+                                                std::to_string(cloud.data.size()) +
+                                                " bytes, layout needs " + std::to_string(need));
+  }
+}
+
+}  // namespace
+
+int FieldTypeSize(FieldType type) {
+  switch (type) {
+    case FieldType::kInt8:
+    case FieldType::kUint8:
+      return 1;
+    case FieldType::kInt16:
+    case FieldType::kUint16:
+      return 2;
+    case FieldType::kInt32:
+    case FieldType::kUint32:
+    case FieldType::kFloat32:
+      return 4;
+    case FieldType::kFloat64:
+      return 8;
+  }
+  return 0;
+}
+
+LidarScan DecodeCloud(const RawCloud& cloud, const CloudDecodeParams& params,
+                      const std::string& what, CloudDecodeStats* stats) {
+  const FieldReader fx = Required(cloud, "x", what);
+  const FieldReader fy = Required(cloud, "y", what);
+  const FieldReader fz = Required(cloud, "z", what);
+  const FieldReader fi = Optional(cloud, {"intensity", "reflectivity"}, what);
+  const FieldReader fr = Optional(cloud, {"ring", "line"}, what);
+  const TimeSpec ts = ResolveTime(cloud, params, what);
+  CheckSizes(cloud, what);
+  const bool swap = cloud.is_bigendian;
+  const std::uint64_t stride = cloud.height > 1
+                                   ? cloud.row_step
+                                   : static_cast<std::uint64_t>(cloud.width) * cloud.point_step;
+
+  LidarScan scan;
+  scan.points.reserve(static_cast<size_t>(cloud.width) * cloud.height);
+  CloudDecodeStats local;
+  local.has_point_time = ts.reader.present();
+  local.time_field = ts.name;
+  double t_min = std::numeric_limits<double>::infinity();
+  double t_max = -t_min;
+  for (std::uint32_t row = 0; row < cloud.height; ++row) {
+    const std::uint8_t* base = cloud.data.data() + row * stride;
+    for (std::uint32_t col = 0; col < cloud.width; ++col) {
+      const std::uint8_t* pt = base + static_cast<std::uint64_t>(col) * cloud.point_step;
+      LidarPoint p;
+      p.p_lidar =
+          Eigen::Vector3d(ReadValue(pt, fx, swap), ReadValue(pt, fy, swap), ReadValue(pt, fz, swap))
+              .cast<float>();
+      if (!p.p_lidar.allFinite()) {
+        ++local.points_dropped_nonfinite;
+        continue;
+      }
+      if (fi.present()) p.intensity = static_cast<float>(ReadValue(pt, fi, swap));
+      if (fr.present()) p.line = static_cast<std::uint8_t>(ReadValue(pt, fr, swap));
+      p.time = cloud.stamp;
+      if (ts.reader.present()) {
+        const double t = ReadValue(pt, ts.reader, swap) * ts.scale;
+        p.time = ts.absolute ? t : cloud.stamp + t;
+      }
+      t_min = std::min(t_min, p.time);
+      t_max = std::max(t_max, p.time);
+      scan.points.push_back(p);
+    }
+  }
+  scan.time_begin = scan.points.empty() ? cloud.stamp : std::min(t_min, cloud.stamp);
+  scan.time_end = scan.points.empty() ? cloud.stamp : std::max(t_max, scan.time_begin);
+  if (ts.absolute && !scan.points.empty()) scan.time_begin = t_min;
+  if (stats) *stats = local;
+  return scan;
+}
+
+RawCloud EncodeVelodyneCloud(const LidarScan& scan, const std::string& frame_id) {
+  RawCloud cloud;
+  cloud.stamp = scan.time_begin;
+  cloud.frame_id = frame_id;
+  cloud.fields = {{"x", 0, FieldType::kFloat32, 1},    {"y", 4, FieldType::kFloat32, 1},
+                  {"z", 8, FieldType::kFloat32, 1},    {"intensity", 12, FieldType::kFloat32, 1},
+                  {"ring", 16, FieldType::kUint16, 1}, {"time", 18, FieldType::kFloat32, 1}};
+  cloud.point_step = 22;
+  cloud.width = static_cast<std::uint32_t>(scan.points.size());
+  cloud.row_step = cloud.width * cloud.point_step;
+  cloud.data.resize(cloud.row_step);
+  bool dense = true;
+  std::uint8_t* out = cloud.data.data();
+  for (const LidarPoint& p : scan.points) {
+    const float xyzi[4] = {p.p_lidar.x(), p.p_lidar.y(), p.p_lidar.z(), p.intensity};
+    const std::uint16_t ring = p.line;
+    const float t = static_cast<float>(p.time - scan.time_begin);
+    std::memcpy(out, xyzi, sizeof(xyzi));
+    std::memcpy(out + 16, &ring, sizeof(ring));
+    std::memcpy(out + 18, &t, sizeof(t));
+    dense = dense && p.p_lidar.allFinite();
+    out += cloud.point_step;
+  }
+  cloud.is_dense = dense;
+  return cloud;
+}
+
+}  // namespace ealio::io

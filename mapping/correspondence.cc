@@ -1,0 +1,187 @@
+#include "mapping/correspondence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "mapping/covariance.h"
+#include "mapping/mapping_error.h"
+
+namespace ealio::mapping {
+namespace {
+
+// The 7 voxels of the GICP search: own, then the 6 face neighbours.
+constexpr int kNearby7[7][3] = {{0, 0, 0}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
+                                {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+
+// The 27 voxels of the k-NN search, nearest first (own, faces, edges, corners), so that the
+// k-th best distance shrinks early and prunes the farther voxels.
+struct Offsets27 {
+  std::array<std::array<int, 3>, 27> d;
+  Offsets27() {
+    int n = 0;
+    for (int ring = 0; ring <= 3; ++ring) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dz = -1; dz <= 1; ++dz) {
+            if (std::abs(dx) + std::abs(dy) + std::abs(dz) == ring) d[n++] = {dx, dy, dz};
+          }
+        }
+      }
+    }
+  }
+};
+const Offsets27 kNearby27;
+
+// Squared distance from p to the axis-aligned box [lo, lo + size]^3.
+double SquaredDistanceToBox(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, double size) {
+  double d2 = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double below = lo(i) - p(i);
+    const double above = p(i) - (lo(i) + size);
+    const double d = std::max({below, above, 0.0});
+    d2 += d * d;
+  }
+  return d2;
+}
+
+// Orients n so that its largest-magnitude component is positive (a deterministic choice
+// when no viewpoint is known).
+Eigen::Vector3d Canonical(const Eigen::Vector3d& n) {
+  Eigen::Index i;
+  n.cwiseAbs().maxCoeff(&i);
+  return n(i) < 0.0 ? Eigen::Vector3d(-n) : n;
+}
+
+}  // namespace
+
+CorrespondenceSearch::CorrespondenceSearch(const VoxelMap& map, const CorrespondenceParams& params)
+    : map_(map), params_(params) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw MappingError("CorrespondenceParams: " + what);
+  };
+  require(params_.plane_k > 2 && params_.plane_k <= kMaxPlaneNeighbors,
+          "plane_k must be in [3, " + std::to_string(kMaxPlaneNeighbors) + "], got " +
+              std::to_string(params_.plane_k));
+  require(std::isfinite(params_.plane_radius) && params_.plane_radius > 0.0 &&
+              params_.plane_radius <= map.params().voxel_size,
+          "plane_radius must be in (0, voxel_size], got " + std::to_string(params_.plane_radius));
+  require(std::isfinite(params_.plane_max_residual) && params_.plane_max_residual > 0.0,
+          "plane_max_residual must be positive");
+}
+
+bool CorrespondenceSearch::FindGicpTarget(const Eigen::Vector3d& p_world, GicpTarget* out) const {
+  *out = GicpTarget();
+  VoxelKey key;
+  if (!map_.KeyOfPoint(p_world, &key)) return false;
+  const Voxel* best = nullptr;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (const auto& d : kNearby7) {
+    const Voxel* v = map_.Find(key.Offset(d[0], d[1], d[2]));
+    if (v == nullptr || !v->has_covariance) continue;
+    if (params_.gicp_rule == GicpTargetRule::kFirstValid) {
+      best = v;
+      break;
+    }
+    const double d2 = (v->mean - p_world).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = v;
+    }
+  }
+  if (best == nullptr) return false;
+  out->valid = true;
+  out->mean = best->mean;
+  out->covariance = best->regularized_covariance;
+  out->confidence = best->confidence;
+  out->voxel = best;
+  return true;
+}
+
+int CorrespondenceSearch::FindNearest(const Eigen::Vector3d& p_world, int k, double radius,
+                                      std::array<Eigen::Vector3d, kMaxPlaneNeighbors>* points,
+                                      std::array<double, kMaxPlaneNeighbors>* d2s) const {
+  const double size = map_.params().voxel_size;
+  if (k < 1 || k > kMaxPlaneNeighbors || !(radius > 0.0) || radius > size) {
+    throw MappingError(
+        "CorrespondenceSearch::FindNearest: k must be in [1, 16] and radius in "
+        "(0, voxel_size]");
+  }
+  VoxelKey key;
+  if (!map_.KeyOfPoint(p_world, &key)) return 0;
+  int found = 0;
+  double worst = radius * radius;  // the k-th best once k are found, else the radius
+  for (const auto& d : kNearby27.d) {
+    const VoxelKey nk = key.Offset(d[0], d[1], d[2]);
+    const Eigen::Vector3d lo(nk.x * size, nk.y * size, nk.z * size);
+    if (SquaredDistanceToBox(p_world, lo, size) > worst) continue;
+    const Voxel* v = map_.Find(nk);
+    if (v == nullptr) continue;
+    for (int i = 0; i < v->num_points; ++i) {
+      const Eigen::Vector3d q = v->Point(i);
+      const double d2 = (q - p_world).squaredNorm();
+      if (d2 > worst || (found == k && d2 == worst)) continue;
+      // Insertion into the sorted arrays (ties keep the earlier point: deterministic).
+      int j = std::min(found, k - 1);
+      while (j > 0 && (*d2s)[j - 1] > d2) {
+        (*d2s)[j] = (*d2s)[j - 1];
+        (*points)[j] = (*points)[j - 1];
+        --j;
+      }
+      (*d2s)[j] = d2;
+      (*points)[j] = q;
+      if (found < k) ++found;
+      if (found == k) worst = (*d2s)[k - 1];
+    }
+  }
+  return found;
+}
+
+bool CorrespondenceSearch::FitPlane(const Eigen::Vector3d& p_world, PlaneTarget* out) const {
+  *out = PlaneTarget();
+  std::array<Eigen::Vector3d, kMaxPlaneNeighbors> pts;
+  std::array<double, kMaxPlaneNeighbors> d2s;
+  const int k = params_.plane_k;
+  out->num_points = FindNearest(p_world, k, params_.plane_radius, &pts, &d2s);
+  if (out->num_points < k) return false;
+  MomentSums sums(pts[0]);
+  for (int i = 0; i < k; ++i) sums.Add(pts[i]);
+  const SurfaceShape shape = AnalyzeCovariance(sums.Covariance(), /*fast=*/true);
+  out->normal = shape.normal;
+  out->centroid = sums.Mean();
+  out->offset = -out->normal.dot(out->centroid);
+  out->nearest = pts[0];
+  out->planarity = shape.planarity;
+  for (int i = 0; i < k; ++i) {
+    out->max_residual = std::max(out->max_residual, std::abs(out->SignedDistance(pts[i])));
+  }
+  // Collinear neighbours (l_mid ~ 0) pass the residual test for any plane through their
+  // line, so they are rejected as well.
+  const double tiny = 1e-12 * std::max(shape.eigenvalues(2), 1e-300);
+  out->valid = out->max_residual <= params_.plane_max_residual && shape.eigenvalues(1) > tiny;
+  return out->valid;
+}
+
+bool CorrespondenceSearch::FindPlane(const Eigen::Vector3d& p_world,
+                                     const Eigen::Vector3d& viewpoint_world,
+                                     PlaneTarget* out) const {
+  if (!FitPlane(p_world, out)) return false;
+  if (out->normal.dot(viewpoint_world - out->centroid) < 0.0) {
+    out->normal = -out->normal;
+    out->offset = -out->offset;
+  }
+  return true;
+}
+
+bool CorrespondenceSearch::FindPlane(const Eigen::Vector3d& p_world, PlaneTarget* out) const {
+  if (!FitPlane(p_world, out)) return false;
+  const Eigen::Vector3d n = Canonical(out->normal);
+  if (n.dot(out->normal) < 0.0) {
+    out->normal = n;
+    out->offset = -out->offset;
+  }
+  return true;
+}
+
+}  // namespace ealio::mapping

@@ -1,0 +1,82 @@
+// A uniform grid over one scan's points, for neighbour searches without a k-d tree: the
+// points sorted by cell (cells in key order, points in index order within a cell) and an
+// open-addressing table from cell key to cell. Built once per scan; queries allocate nothing.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mapping/voxel_key.h"
+
+namespace ealio::mapping {
+
+class PointGrid {
+ public:
+  // Non-finite points are left out of every cell. Throws MappingError on a non-positive or
+  // non-finite cell size. `points` must outlive the grid.
+  PointGrid(const std::vector<Eigen::Vector3d>& points, double cell_size);
+
+  double cell_size() const { return cell_size_; }
+  int num_cells() const { return static_cast<int>(cell_keys_.size()); }
+  const VoxelKey& cell_key(int cell) const { return cell_keys_[cell]; }
+  // The indices (into the constructor's points) of the points of `cell`, ascending.
+  const std::int32_t* cell_begin(int cell) const { return order_.data() + cell_start_[cell]; }
+  const std::int32_t* cell_end(int cell) const { return order_.data() + cell_start_[cell + 1]; }
+  int cell_count(int cell) const { return cell_start_[cell + 1] - cell_start_[cell]; }
+  const Eigen::Vector3d& point(std::int32_t index) const { return (*points_)[index]; }
+
+  bool KeyOfPoint(const Eigen::Vector3d& p, VoxelKey* key) const {
+    return KeyOf(p, inv_cell_size_, key);
+  }
+  // The cell holding `key`, or -1.
+  int FindCell(const VoxelKey& key) const;
+
+  // Calls f(index) for every point in the 3x3x3 block of cells around p's cell, i.e. every
+  // point within cell_size of p at least.
+  template <typename F>
+  void ForEachNeighbor(const Eigen::Vector3d& p, F&& f) const {
+    VoxelKey key;
+    if (!KeyOfPoint(p, &key)) return;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int cell = FindCell(key.Offset(dx, dy, dz));
+          if (cell < 0) continue;
+          for (const std::int32_t* it = cell_begin(cell); it != cell_end(cell); ++it) f(*it);
+        }
+      }
+    }
+  }
+
+  // Calls f(index) for every point of the cells overlapping the cube [p - r, p + r]^3 (every
+  // point within r of p, and some beyond). Touches 8 to 27 cells when r <= cell_size.
+  template <typename F>
+  void ForEachInCube(const Eigen::Vector3d& p, double r, F&& f) const {
+    VoxelKey lo, hi;
+    const Eigen::Vector3d d = Eigen::Vector3d::Constant(r);
+    if (!KeyOfPoint(p - d, &lo) || !KeyOfPoint(p + d, &hi)) return;
+    for (int x = lo.x; x <= hi.x; ++x) {
+      for (int y = lo.y; y <= hi.y; ++y) {
+        for (int z = lo.z; z <= hi.z; ++z) {
+          const int cell = FindCell({x, y, z});
+          if (cell < 0) continue;
+          for (const std::int32_t* it = cell_begin(cell); it != cell_end(cell); ++it) f(*it);
+        }
+      }
+    }
+  }
+
+ private:
+  const std::vector<Eigen::Vector3d>* points_;
+  double cell_size_;
+  double inv_cell_size_;
+  std::vector<VoxelKey> cell_keys_;       // sorted
+  std::vector<std::int32_t> cell_start_;  // num_cells + 1 offsets into order_
+  std::vector<std::int32_t> order_;       // point indices grouped by cell
+  std::vector<std::int32_t> table_;       // open addressing: cell index or -1
+  std::uint64_t table_mask_ = 0;
+};
+
+}  // namespace ealio::mapping

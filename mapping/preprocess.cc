@@ -1,0 +1,106 @@
+#include "mapping/preprocess.h"
+
+#include <cmath>
+#include <string>
+
+#include "mapping/covariance.h"
+#include "mapping/mapping_error.h"
+#include "mapping/point_grid.h"
+
+namespace ealio::mapping {
+namespace {
+
+void Validate(const PreprocessParams& p) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw MappingError("PreprocessParams: " + what);
+  };
+  require(std::isfinite(p.min_range) && p.min_range >= 0.0, "min_range must be >= 0");
+  require(!std::isnan(p.max_range) && p.max_range > p.min_range, "max_range must exceed min_range");
+  require(std::isfinite(p.voxel_size) && p.voxel_size > 0.0, "voxel_size must be positive");
+  require(p.min_neighbors >= 3,
+          "min_neighbors must be >= 3, got " + std::to_string(p.min_neighbors));
+  require(p.plane_eigenvalues.allFinite() && p.plane_eigenvalues.minCoeff() > 0.0,
+          "plane_eigenvalues must be positive and finite");
+}
+
+std::vector<Eigen::Vector3d> Filter(const std::vector<Eigen::Vector3d>& in,
+                                    const PreprocessParams& params, PreprocessStats* stats) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(in.size());
+  const double min2 = params.min_range * params.min_range;
+  const double max2 = params.max_range * params.max_range;
+  for (const Eigen::Vector3d& p : in) {
+    if (!p.allFinite()) {
+      ++stats->non_finite;
+      continue;
+    }
+    const double r2 = p.squaredNorm();
+    if (r2 < min2 || r2 > max2) {
+      ++stats->out_of_range;
+      continue;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+// VSCE for centroid `c`: the covariance of the centroids of the 3x3x3 block around its cell.
+// Cell c of `grid` holds exactly centroid c (the grid is built over the centroids).
+void EstimateCovariance(const PointGrid& grid, int c, const PreprocessParams& params,
+                        PreprocessedScan* scan) {
+  MomentSums sums(scan->points[c]);
+  grid.ForEachNeighbor(scan->points[c], [&](std::int32_t j) { sums.Add(scan->points[j]); });
+  const int n = sums.count();
+  if (n < params.min_neighbors) return;
+  const Eigen::Matrix3d cov = sums.Covariance() * (static_cast<double>(n) / (n - 1));
+  scan->has_covariance[c] = 1;
+  scan->covariances[c] = cov;
+  scan->regularized_covariances[c] =
+      RegularizeCovariance(AnalyzeCovariance(cov, /*fast=*/true), params.plane_eigenvalues);
+  ++scan->stats.with_covariance;
+}
+
+}  // namespace
+
+PreprocessedScan Preprocess(const std::vector<Eigen::Vector3d>& points_sensor,
+                            const PreprocessParams& params) {
+  Validate(params);
+  PreprocessedScan scan;
+  scan.stats.input = static_cast<int>(points_sensor.size());
+  scan.filtered = Filter(points_sensor, params, &scan.stats);
+  scan.stats.filtered = static_cast<int>(scan.filtered.size());
+
+  // Centroids of the occupied cells, in the grid's key order.
+  const PointGrid raw_grid(scan.filtered, params.voxel_size);
+  scan.points.resize(raw_grid.num_cells());
+  for (int c = 0; c < raw_grid.num_cells(); ++c) {
+    MomentSums sums(raw_grid.point(*raw_grid.cell_begin(c)));
+    for (const std::int32_t* it = raw_grid.cell_begin(c); it != raw_grid.cell_end(c); ++it) {
+      sums.Add(raw_grid.point(*it));
+    }
+    scan.points[c] = sums.Mean();
+  }
+  scan.stats.downsampled = static_cast<int>(scan.points.size());
+
+  const std::size_t m = scan.points.size();
+  scan.has_covariance.assign(m, 0);
+  scan.covariances.assign(m, Eigen::Matrix3d::Identity());
+  scan.regularized_covariances.assign(m, Eigen::Matrix3d::Identity());
+  if (params.estimate_covariance) {
+    // A centroid lies in its own cell, so this grid has the same cells as raw_grid.
+    const PointGrid centroid_grid(scan.points, params.voxel_size);
+    for (std::size_t c = 0; c < m; ++c) {
+      EstimateCovariance(centroid_grid, static_cast<int>(c), params, &scan);
+    }
+  }
+  return scan;
+}
+
+std::vector<Eigen::Vector3d> ScanPoints(const LidarScan& scan) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(scan.points.size());
+  for (const LidarPoint& p : scan.points) out.push_back(p.p_lidar.cast<double>());
+  return out;
+}
+
+}  // namespace ealio::mapping

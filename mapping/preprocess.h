@@ -1,0 +1,58 @@
+// Per-scan preprocessing: NaN removal, range (blind) filtering, voxel-grid downsampling to
+// centroids, and the surface covariance of each centroid from its neighbouring centroids
+// (iG-LIO's voxel-based surface covariance estimator, VSCE).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/types.h"
+
+namespace ealio::mapping {
+
+struct PreprocessParams {
+  double min_range = 0.5;    // m; closer returns (the blind zone: the platform) are dropped
+  double max_range = 150.0;  // m
+  double voxel_size = 0.5;   // m, edge of the downsampling grid
+  bool estimate_covariance = true;
+  // VSCE: a centroid gets a covariance when the 3x3x3 block of grid cells around it holds at
+  // least this many centroids (itself included).
+  int min_neighbors = 6;
+  // Eigenvalues (ascending) of the regularised covariance, as VoxelMapParams.
+  Eigen::Vector3d plane_eigenvalues{1e-3, 1.0, 1.0};
+};
+
+struct PreprocessStats {
+  int input = 0;
+  int non_finite = 0;    // NaN or infinite coordinates: dropped
+  int out_of_range = 0;  // range < min_range or > max_range: dropped
+  int filtered = 0;      // points left after both filters
+  int downsampled = 0;   // centroids
+  int with_covariance = 0;
+};
+
+struct PreprocessedScan {
+  // The finite, in-range points, in input order (the cloud normals are estimated from).
+  std::vector<Eigen::Vector3d> filtered;
+  // One centroid per occupied grid cell, in cell-key order (deterministic).
+  std::vector<Eigen::Vector3d> points;
+  // Per centroid: whether VSCE found enough neighbours, the sample covariance of those
+  // neighbouring centroids, and its plane-like regularisation (what GICP uses). Identity
+  // where has_covariance is 0.
+  std::vector<std::uint8_t> has_covariance;
+  std::vector<Eigen::Matrix3d> covariances;
+  std::vector<Eigen::Matrix3d> regularized_covariances;
+  PreprocessStats stats;
+};
+
+// Throws MappingError if a parameter is out of range. Ranges are measured from the origin of
+// the points' frame (the sensor).
+PreprocessedScan Preprocess(const std::vector<Eigen::Vector3d>& points_sensor,
+                            const PreprocessParams& params = PreprocessParams());
+
+// The scan's points as doubles, in order.
+std::vector<Eigen::Vector3d> ScanPoints(const LidarScan& scan);
+
+}  // namespace ealio::mapping

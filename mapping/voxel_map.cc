@@ -1,0 +1,226 @@
+#include "mapping/voxel_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "mapping/covariance.h"
+#include "mapping/mapping_error.h"
+
+namespace ealio::mapping {
+namespace {
+
+void Require(bool ok, const std::string& what) {
+  if (!ok) throw MappingError("VoxelMapParams: " + what);
+}
+
+void Validate(const VoxelMapParams& p) {
+  Require(std::isfinite(p.voxel_size) && p.voxel_size > 0.0,
+          "voxel_size must be positive and finite, got " + std::to_string(p.voxel_size));
+  Require(p.capacity >= 1, "capacity must be >= 1, got " + std::to_string(p.capacity));
+  Require(p.num_buckets >= 1, "num_buckets must be >= 1, got " + std::to_string(p.num_buckets));
+  Require(p.max_points_per_voxel >= 1,
+          "max_points_per_voxel must be >= 1, got " + std::to_string(p.max_points_per_voxel));
+  Require(static_cast<long long>(p.capacity) * p.max_points_per_voxel <=
+              std::numeric_limits<std::int32_t>::max(),
+          "capacity * max_points_per_voxel exceeds 2^31 points");
+  Require(p.min_points_for_covariance >= 3 && p.min_points_for_covariance <= p.max_points_per_voxel,
+          "min_points_for_covariance must be in [3, max_points_per_voxel], got " +
+              std::to_string(p.min_points_for_covariance));
+  Require(p.plane_eigenvalues.allFinite() && p.plane_eigenvalues.minCoeff() > 0.0,
+          "plane_eigenvalues must be positive and finite");
+}
+
+}  // namespace
+
+VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
+  Validate(params_);
+  inv_voxel_size_ = 1.0 / params_.voxel_size;
+  voxels_.resize(params_.capacity);
+  point_pool_.resize(static_cast<std::size_t>(params_.capacity) * params_.max_points_per_voxel);
+  buckets_.assign(params_.num_buckets, -1);
+  lru_prev_.assign(params_.capacity, -1);
+  lru_next_.assign(params_.capacity, -1);
+  for (int i = 0; i < params_.capacity; ++i) {
+    voxels_[i].offsets =
+        point_pool_.data() + static_cast<std::size_t>(i) * params_.max_points_per_voxel;
+    voxels_[i].max_points = params_.max_points_per_voxel;
+  }
+}
+
+void VoxelMap::Clear() {
+  std::fill(buckets_.begin(), buckets_.end(), -1);
+  std::fill(lru_prev_.begin(), lru_prev_.end(), -1);
+  std::fill(lru_next_.begin(), lru_next_.end(), -1);
+  lru_head_ = lru_tail_ = -1;
+  num_used_ = 0;
+}
+
+const Voxel* VoxelMap::Find(const VoxelKey& key) const {
+  const std::int32_t slot = buckets_[BucketIndex(key)];
+  if (slot < 0 || voxels_[slot].key != key) return nullptr;
+  return &voxels_[slot];
+}
+
+const Voxel* VoxelMap::FindPoint(const Eigen::Vector3d& p_world) const {
+  VoxelKey key;
+  return KeyOfPoint(p_world, &key) ? Find(key) : nullptr;
+}
+
+InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world) {
+  return Insert(points_world, [](const Voxel* existing) {
+    return VoxelDecision{VoxelDecision::Action::kInsert, existing ? existing->confidence : 1.0};
+  });
+}
+
+InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
+                             const VoxelDecider& decide) {
+  if (!decide) throw MappingError("VoxelMap::Insert: the decider is empty");
+  ++insert_calls_;
+  InsertStats stats;
+  scratch_.clear();
+  for (std::size_t i = 0; i < points_world.size(); ++i) {
+    VoxelKey key;
+    if (KeyOfPoint(points_world[i], &key)) {
+      scratch_.emplace_back(key, static_cast<std::int32_t>(i));
+    } else {
+      ++stats.points_rejected;
+    }
+  }
+  // Grouping by key makes the decider's "once per voxel" hold by construction, and the sort
+  // (by key, then by point index) makes the outcome independent of hash-table iteration.
+  std::sort(scratch_.begin(), scratch_.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first < b.first : a.second < b.second;
+  });
+  const int n = static_cast<int>(scratch_.size());
+  for (int begin = 0, end = 0; begin < n; begin = end) {
+    const VoxelKey key = scratch_[begin].first;
+    for (end = begin + 1; end < n && scratch_[end].first == key;) ++end;
+    const std::size_t bucket = BucketIndex(key);
+    const std::int32_t occupant = buckets_[bucket];
+    const bool exists = occupant >= 0 && voxels_[occupant].key == key;
+    const VoxelDecision decision = decide(exists ? &voxels_[occupant] : nullptr);
+    if (decision.action == VoxelDecision::Action::kRefuse) {
+      ++stats.refused;
+      continue;
+    }
+    if (!std::isfinite(decision.confidence)) {
+      throw MappingError("VoxelMap::Insert: the decider returned a non-finite confidence");
+    }
+    int slot = occupant;
+    if (exists) {
+      ++stats.updated;
+      Unlink(slot);
+    } else {
+      slot = AcquireSlot(key, bucket, &stats);
+    }
+    AddPoints(slot, begin, end, points_world, &stats);
+    voxels_[slot].confidence = decision.confidence;
+    voxels_[slot].last_used = insert_calls_;
+    PushFront(slot);
+  }
+  return stats;
+}
+
+// A storage slot for a new voxel `key` whose home is `bucket`, unlinked from the LRU list and
+// reset; applies the collision and eviction rules of the header.
+int VoxelMap::AcquireSlot(const VoxelKey& key, std::size_t bucket, InsertStats* stats) {
+  std::int32_t slot = buckets_[bucket];
+  if (slot >= 0) {  // hash collision: the old voxel is removed and replaced (Sec. III-C, 1)
+    ++stats->replaced;
+    Unlink(slot);
+  } else if (num_used_ < static_cast<std::int32_t>(voxels_.size())) {
+    ++stats->created;
+    slot = num_used_++;
+  } else {  // full: evict the least recently used voxel
+    ++stats->created;
+    ++stats->evicted;
+    slot = lru_tail_;
+    Unlink(slot);
+    buckets_[BucketIndex(voxels_[slot].key)] = -1;
+  }
+  buckets_[bucket] = slot;
+  ResetVoxel(slot, key);
+  return slot;
+}
+
+void VoxelMap::ResetVoxel(int slot, const VoxelKey& key) {
+  Voxel& v = voxels_[slot];
+  v.key = key;
+  v.center = VoxelCenter(key, params_.voxel_size);
+  v.num_points = 0;
+  v.mean.setZero();
+  v.scatter.setZero();
+  v.has_covariance = false;
+  v.regularized_covariance.setIdentity();
+  v.normal = Eigen::Vector3d::UnitZ();
+  v.planarity = 0.0;
+  v.confidence = 1.0;
+}
+
+void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::Vector3d>& points,
+                         InsertStats* stats) {
+  Voxel& v = voxels_[slot];
+  Eigen::Vector3f* offsets = point_pool_.data() + static_cast<std::size_t>(slot) * v.max_points;
+  const int before = v.num_points;
+  for (int j = begin; j < end; ++j) {
+    if (v.full()) {
+      stats->points_capped += end - j;
+      break;
+    }
+    const Eigen::Vector3d& p = points[scratch_[j].second];
+    offsets[v.num_points] = (p - v.center).cast<float>();
+    // Welford: the scatter update uses the deviations before and after the mean moves.
+    ++v.num_points;
+    const Eigen::Vector3d delta = p - v.mean;
+    v.mean += delta / v.num_points;
+    v.scatter += delta * (p - v.mean).transpose();
+  }
+  stats->points_added += v.num_points - before;
+  if (v.num_points != before && v.num_points >= params_.min_points_for_covariance) {
+    UpdateShape(&v);
+  }
+}
+
+void VoxelMap::UpdateShape(Voxel* v) const {
+  const SurfaceShape shape = AnalyzeCovariance(v->Covariance());
+  v->has_covariance = true;
+  v->normal = shape.normal;
+  v->planarity = shape.planarity;
+  v->regularized_covariance = RegularizeCovariance(shape, params_.plane_eigenvalues);
+}
+
+void VoxelMap::Unlink(int slot) {
+  const std::int32_t prev = lru_prev_[slot];
+  const std::int32_t next = lru_next_[slot];
+  (prev >= 0 ? lru_next_[prev] : lru_head_) = next;
+  (next >= 0 ? lru_prev_[next] : lru_tail_) = prev;
+  lru_prev_[slot] = lru_next_[slot] = -1;
+}
+
+void VoxelMap::PushFront(int slot) {
+  lru_prev_[slot] = -1;
+  lru_next_[slot] = lru_head_;
+  if (lru_head_ >= 0) lru_prev_[lru_head_] = slot;
+  lru_head_ = slot;
+  if (lru_tail_ < 0) lru_tail_ = slot;
+}
+
+std::vector<Eigen::Vector3d> VoxelMap::AllPoints() const {
+  std::vector<Eigen::Vector3d> out;
+  ForEachVoxel([&out](const Voxel& v) {
+    for (int i = 0; i < v.num_points; ++i) out.push_back(v.Point(i));
+  });
+  return out;
+}
+
+std::size_t VoxelMap::MemoryBytes() const {
+  return sizeof(*this) + voxels_.capacity() * sizeof(Voxel) +
+         point_pool_.capacity() * sizeof(Eigen::Vector3f) +
+         buckets_.capacity() * sizeof(std::int32_t) +
+         (lru_prev_.capacity() + lru_next_.capacity()) * sizeof(std::int32_t) +
+         scratch_.capacity() * sizeof(scratch_[0]);
+}
+
+}  // namespace ealio::mapping

@@ -1,0 +1,135 @@
+// The incremental voxel map scans are matched against (iG-LIO's map, with the update rules of
+// the paper's Sec. III-C).
+//
+// Table design. Two fixed arrays, both allocated once in the constructor:
+//  * a bucket array of `num_buckets` entries; voxel key k lives in bucket HashKey(k) mod
+//    num_buckets, and a bucket holds at most one voxel (direct-mapped);
+//  * a pool of `capacity` voxels (with their point storage), linked in least-recently-used
+//    order.
+// A new voxel whose bucket already holds a voxel with a different key is a HASH COLLISION: the
+// old voxel is removed and the new one takes its place and its storage (rule 1 of Sec. III-C).
+// A new voxel whose bucket is empty while the pool is full triggers LRU EVICTION: the voxel
+// least recently changed by Insert is removed (its bucket emptied) and its storage reused. So
+// collisions depend on the hash and the bucket count (about size/num_buckets of new voxels
+// collide), eviction only on the capacity; memory never grows after construction.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mapping/voxel.h"
+#include "mapping/voxel_key.h"
+
+namespace ealio::mapping {
+
+struct VoxelMapParams {
+  double voxel_size = 0.5;  // m, edge of a voxel
+  // Voxels held at most. At the defaults a voxel costs ~0.5 kB (see MemoryBytes()).
+  int capacity = 200000;
+  // Bucket count; collisions replace voxels, so it is kept well above the capacity
+  // (4 bytes a bucket). Any positive value works; 1 makes every new voxel collide.
+  int num_buckets = 1 << 22;
+  int max_points_per_voxel = 20;  // once full, a voxel no longer changes (iG-LIO uses 50)
+  int min_points_for_covariance = 6;
+  // Eigenvalues (ascending: along the normal first) of the regularised covariance, m^2.
+  Eigen::Vector3d plane_eigenvalues{1e-3, 1.0, 1.0};
+};
+
+// What the caller allows a scan to do to one voxel.
+struct VoxelDecision {
+  enum class Action { kInsert, kRefuse };
+  Action action = Action::kInsert;
+  double confidence = 1.0;  // q_v to store after the insert (ignored on kRefuse)
+};
+
+// Asked once per touched voxel per Insert call, before anything changes. `existing` is the
+// voxel the points fall in, or nullptr when a voxel would be created (in an empty bucket, or
+// replacing a colliding voxel of another key). kRefuse leaves the map exactly as it was (not
+// even the LRU order changes). kInsert adds the points, stores `confidence` and marks the
+// voxel used; a full voxel (Voxel::full()) takes no more points, yet its confidence and
+// stamp still follow the decision, so q_v keeps tracking the scans that observe it.
+using VoxelDecider = std::function<VoxelDecision(const Voxel* existing)>;
+
+// Counts of one Insert call. Voxel counts: created + replaced + updated + refused = voxels
+// touched; `evicted` counts the creations that had to evict the LRU voxel.
+struct InsertStats {
+  int created = 0;   // new voxel in an empty bucket
+  int replaced = 0;  // new voxel replacing a colliding one (hash collision)
+  int evicted = 0;   // LRU voxels removed to make room
+  int updated = 0;   // existing voxels allowed to take the points
+  int refused = 0;   // voxels the decider refused (nothing changed)
+  int points_added = 0;
+  int points_capped = 0;    // not added: their voxel was full
+  int points_rejected = 0;  // non-finite or out of the representable range: ignored
+};
+
+class VoxelMap {
+ public:
+  // Throws MappingError if a parameter is out of range.
+  explicit VoxelMap(const VoxelMapParams& params = VoxelMapParams());
+  VoxelMap(const VoxelMap&) = delete;  // voxels point into the map's own point pool
+  VoxelMap& operator=(const VoxelMap&) = delete;
+  VoxelMap(VoxelMap&&) = default;
+  VoxelMap& operator=(VoxelMap&&) = default;
+
+  // Adds world-frame points, grouped by voxel and the voxels visited in key order, so that
+  // collisions and evictions do not depend on the order of the points; within a voxel the
+  // points are taken in input order until it is full. Throws MappingError if the decider returns a
+  // non-finite confidence (the voxels handled before it keep their update).
+  InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world, const VoxelDecider& decide);
+  // The plain map update: every voxel takes the points; q_v stays 1.
+  InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world);
+
+  // The voxel with this key, or nullptr. O(1), no allocation.
+  const Voxel* Find(const VoxelKey& key) const;
+  const Voxel* FindPoint(const Eigen::Vector3d& p_world) const;
+  bool KeyOfPoint(const Eigen::Vector3d& p_world, VoxelKey* key) const {
+    return KeyOf(p_world, inv_voxel_size_, key);
+  }
+  std::size_t BucketIndex(const VoxelKey& key) const {
+    return static_cast<std::size_t>(HashKey(key) % buckets_.size());
+  }
+
+  std::size_t size() const { return static_cast<std::size_t>(num_used_); }
+  std::size_t capacity() const { return voxels_.size(); }
+  bool empty() const { return num_used_ == 0; }
+  const VoxelMapParams& params() const { return params_; }
+  // Removes every voxel; keeps the allocated storage.
+  void Clear();
+
+  // Visits every voxel in storage order (deterministic for a given history).
+  template <typename F>
+  void ForEachVoxel(F&& f) const {
+    for (int i = 0; i < num_used_; ++i) f(voxels_[i]);
+  }
+  std::vector<Eigen::Vector3d> AllPoints() const;
+  // Bytes held by the map (its arrays' allocated capacities plus the object itself).
+  std::size_t MemoryBytes() const;
+
+ private:
+  int AcquireSlot(const VoxelKey& key, std::size_t bucket, InsertStats* stats);
+  void ResetVoxel(int slot, const VoxelKey& key);
+  void AddPoints(int slot, int begin, int end, const std::vector<Eigen::Vector3d>& points,
+                 InsertStats* stats);
+  void UpdateShape(Voxel* voxel) const;
+  void Unlink(int slot);
+  void PushFront(int slot);
+
+  VoxelMapParams params_;
+  double inv_voxel_size_;
+  std::vector<Voxel> voxels_;                      // the pool, `capacity` entries
+  std::vector<Eigen::Vector3f> point_pool_;        // capacity * max_points offsets
+  std::vector<std::int32_t> buckets_;              // slot index or -1
+  std::vector<std::int32_t> lru_prev_, lru_next_;  // towards the most / least recent
+  std::int32_t lru_head_ = -1;                     // most recently used
+  std::int32_t lru_tail_ = -1;                     // least recently used
+  std::int32_t num_used_ = 0;
+  std::uint64_t insert_calls_ = 0;
+  std::vector<std::pair<VoxelKey, std::int32_t>> scratch_;  // (key, point index) of a call
+};
+
+}  // namespace ealio::mapping

@@ -1,0 +1,43 @@
+// A closed C2 path in the ground plane: the periodic cubic spline through waypoints with
+// chord-length knots, reparameterised by arc length so that a speed profile along it is the
+// robot's true speed.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim/jet.h"
+
+namespace ealio::sim {
+
+class PathSpline {
+ public:
+  // Throws SimError for fewer than 3 waypoints or coincident consecutive waypoints.
+  explicit PathSpline(const std::vector<Eigen::Vector2d>& waypoints);
+
+  double length() const { return total_length_; }
+
+  // Position and unit tangent at arc length s (wrapped to [0, length)).
+  void Evaluate(double s, Eigen::Vector2d* p, Eigen::Vector2d* tangent) const;
+  // The same with s a jet in time: the derivatives of position and of the (non-normalised)
+  // tangent direction follow from the chain rule through the inverse of the arc-length map.
+  void Evaluate(const Jet2& s, Jet2 p[2], Jet2 tangent[2]) const;
+
+ private:
+  struct Segment {
+    Eigen::Vector2d p, b, c, d;  // S(tau) = p + b tau + c tau^2 + d tau^3, tau in [0, h]
+    double h;
+  };
+  Eigen::Vector2d Derivative(int k, double tau) const;
+  double ArcLength(int k, double tau0, double tau1) const;
+  // Segment and local parameter at arc length s (wrapped).
+  void Locate(double s, int* k, double* tau) const;
+
+  static constexpr int kSub = 16;  // arc-length table entries per segment
+  std::vector<Segment> segments_;
+  std::vector<double> table_;  // cumulative arc length at each sub-knot, size n*kSub + 1
+  double total_length_ = 0.0;
+};
+
+}  // namespace ealio::sim

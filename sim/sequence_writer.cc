@@ -1,0 +1,183 @@
+// GenerateSequence: the only file of sim/ that writes output (bag, TUM, meta.yaml).
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "io/bag_writer.h"
+#include "io/trajectory.h"
+#include "sim/lidar_simulator.h"
+#include "sim/random.h"
+#include "sim/scene_loader.h"
+#include "sim/sequence.h"
+#include "sim/sim_error.h"
+
+namespace ealio::sim {
+namespace {
+
+constexpr double kGtRate = 100.0;  // Hz, /gt_poses and ground_truth.tum
+
+std::string Vec(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s << std::setprecision(10) << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+  return s.str();
+}
+
+std::string Quat(const Eigen::Quaterniond& q) {
+  std::ostringstream s;
+  s << std::setprecision(10) << "[" << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w()
+    << "]";
+  return s.str();
+}
+
+void WriteMeta(const std::string& path, const SequenceSpec& spec, const SceneSpec& scene,
+               const Rig& rig, const std::vector<ImuSimulator>& imus, const SequenceOutput& out) {
+  std::ofstream f(path);
+  f << std::setprecision(12);
+  f << "# Simulated sequence; poses in ground_truth.tum are T_world_body, body = " << rig.body_frame
+    << ".\nname: " << spec.name << "\nscene: " << scene.name << "\nscene_file: " << scene.file
+    << "\nscene_seed: " << scene.seed << "\ntrajectory: " << spec.trajectory
+    << "\nsensor: " << spec.sensor << "\nduration: " << spec.duration << "\nseed: " << spec.seed
+    << "\nnoise: " << (spec.noise ? "true" : "false") << "\ntime_offset: " << spec.time_offset
+    << "\nbody_frame: " << rig.body_frame << "\ngravity: [0, 0, -9.80665]\nlidars:\n";
+  for (const LidarMount& l : rig.lidars) {
+    f << "  - {model: " << l.model.name << ", topic: " << l.topic << ", frame_id: " << l.frame_id
+      << ", rate: " << l.model.frame_rate << ", points_per_frame: " << PointsPerFrame(l.model)
+      << ", range_sigma: " << l.model.range_sigma << ", blind_range: " << l.model.blind_range
+      << ", max_range: " << l.model.max_range
+      << ",\n     T_body_lidar: {t: " << Vec(l.T_body_lidar.translation())
+      << ", q_xyzw: " << Quat(Eigen::Quaterniond(l.T_body_lidar.linear())) << "}}\n";
+  }
+  f << "imus:\n";
+  for (const ImuSimulator& s : imus) {
+    const ImuModelParams& m = s.params();
+    const ImuMount* mount = nullptr;
+    for (const ImuMount& im : rig.imus) mount = im.model.name == m.name ? &im : mount;
+    f << "  - {model: " << m.name << ", topic: " << mount->topic << ", rate: " << m.rate
+      << ", acc_unit: " << (m.acc_scale == 1.0 ? "m/s^2" : "g") << ", gyro_noise: " << m.gyro_noise
+      << ", acc_noise: " << m.acc_noise << ", gyro_bias_walk: " << m.gyro_bias_walk
+      << ", acc_bias_walk: " << m.acc_bias_walk
+      << ",\n     initial_bias_acc: " << Vec(s.initial_bias_acc())
+      << ", initial_bias_gyro: " << Vec(s.initial_bias_gyro())
+      << ",\n     final_bias_acc: " << Vec(s.bias_acc())
+      << ", final_bias_gyro: " << Vec(s.bias_gyro())
+      << ",\n     T_body_imu: {t: " << Vec(mount->T_body_imu.translation())
+      << ", q_xyzw: " << Quat(Eigen::Quaterniond(mount->T_body_imu.linear())) << "}}\n";
+  }
+  f << "scans: " << out.scans << "\npoints: " << out.points << "\nimu_samples: " << out.imu_samples
+    << "\n";
+  if (!f) throw SimError(path + ": cannot write");
+}
+
+StampedPose ToStamped(const Eigen::Isometry3d& T, double time) {
+  StampedPose p;
+  p.time = time;
+  p.q = Eigen::Quaterniond(T.linear()).normalized();
+  p.p = T.translation();
+  return p;
+}
+
+}  // namespace
+
+SequenceOutput GenerateSequence(const SequenceSpec& spec_in, const std::string& out_dir,
+                                const std::string& config_dir,
+                                const std::function<void(double)>& progress) {
+  SequenceSpec spec = spec_in;
+  if (!(spec.duration > 0.0)) throw SimError("sequence " + spec.name + ": duration must be > 0");
+  const SceneSpec scene = LoadSceneFile(ResolveSceneFile(spec.scene, config_dir));
+  if (spec.trajectory.empty()) spec.trajectory = scene.trajectories.begin()->first;
+  const auto it = scene.trajectories.find(spec.trajectory);
+  if (it == scene.trajectories.end()) {
+    throw SimError(scene.file + ": no trajectory '" + spec.trajectory + "'");
+  }
+  TrajectoryParams tp = it->second;
+  if (spec.speed > 0.0) tp.cruise_speed = spec.speed;
+  if (spec.style == "handheld") tp.style = MotionStyle::kHandheld;
+  if (spec.style == "wheeled") tp.style = MotionStyle::kWheeled;
+  if (!spec.style.empty() && spec.style != "handheld" && spec.style != "wheeled") {
+    throw SimError("sequence " + spec.name + ": style must be wheeled or handheld");
+  }
+  const Rig rig = MakeRig(spec.sensor);
+  const Trajectory trajectory(tp, scene.terrain, MixBits(spec.seed * 7 + 1));
+
+  std::vector<ImuSimulator> imus;
+  for (size_t i = 0; i < rig.imus.size(); ++i) {
+    ImuModelParams m = rig.imus[i].model;
+    m.noise = spec.noise;
+    imus.emplace_back(m, rig.imus[i].T_body_imu, MixBits(spec.seed * 7 + 2 + i));
+  }
+  std::vector<LidarSimulator> lidars;
+  for (size_t i = 0; i < rig.lidars.size(); ++i) {
+    LidarModelParams m = rig.lidars[i].model;
+    if (!spec.noise) m.range_sigma = 0.0;
+    lidars.emplace_back(m, rig.lidars[i].T_body_lidar, MixBits(spec.seed * 7 + 5 + i));
+  }
+
+  namespace fs = std::filesystem;
+  fs::create_directories(out_dir);
+  SequenceOutput out;
+  out.bag = (fs::path(out_dir) / "sequence.bag").string();
+  out.ground_truth = (fs::path(out_dir) / "ground_truth.tum").string();
+  out.meta = (fs::path(out_dir) / "meta.yaml").string();
+  io::BagWriter bag(out.bag, io::BagCompression::kLz4);
+  io::TumWriter tum(out.ground_truth);
+
+  // Merge the streams in time order: each stream's next event time; a LiDAR frame is
+  // written when it is complete (at its end), stamped with its start.
+  const double t_end = spec.duration;
+  std::vector<std::int64_t> imu_k(imus.size(), 0), lidar_k(lidars.size(), 0);
+  std::int64_t gt_k = 0;
+  auto imu_time = [&](size_t i) { return imu_k[i] / imus[i].params().rate; };
+  auto lidar_time = [&](size_t i) { return (lidar_k[i] + 1) / lidars[i].model().frame_rate; };
+  double last_report = -1.0;
+  while (true) {
+    double best = std::numeric_limits<double>::infinity();
+    int kind = -1;
+    size_t which = 0;
+    auto consider = [&](double t, int k, size_t w) {
+      if (t <= t_end + 1e-9 && t < best) best = t, kind = k, which = w;
+    };
+    consider(gt_k / kGtRate, 0, 0);
+    for (size_t i = 0; i < imus.size(); ++i) consider(imu_time(i), 1, i);
+    for (size_t i = 0; i < lidars.size(); ++i) consider(lidar_time(i), 2, i);
+    if (kind < 0) break;
+    if (kind == 0) {
+      const StampedPose p = ToStamped(trajectory.Pose(best), best + spec.time_offset);
+      bag.WritePose("/gt_poses", p, "world");
+      tum.Append(p);
+      ++gt_k;
+    } else if (kind == 1) {
+      ImuSample s = imus[which].Measure(trajectory.Evaluate(best));
+      s.time += spec.time_offset;
+      const ImuMount& m = rig.imus[which];
+      bag.WriteImu(m.topic, s, m.frame_id, m.model.acc_scale);
+      ++imu_k[which];
+      ++out.imu_samples;
+    } else {
+      const LidarScan scan =
+          lidars[which].Scan(*scene.scene, trajectory, lidar_k[which], spec.time_offset);
+      const LidarMount& m = rig.lidars[which];
+      if (m.model.type == LidarType::kVlp16) {
+        bag.WritePointCloud2(m.topic, scan, m.frame_id);
+      } else {
+        bag.WriteLivox(m.topic, scan, m.frame_id);
+      }
+      ++lidar_k[which];
+      ++out.scans;
+      out.points += scan.points.size();
+    }
+    if (progress && best - last_report >= 0.5 && best < t_end) {
+      progress(best / t_end);
+      last_report = best;
+    }
+  }
+  bag.Close();
+  WriteMeta(out.meta, spec, scene, rig, imus, out);
+  if (progress) progress(1.0);
+  return out;
+}
+
+}  // namespace ealio::sim

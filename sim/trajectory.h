@@ -1,0 +1,80 @@
+// The ground-truth motion of the body (IMU) frame of a wheeled robot, or of a handheld rig:
+// a closed C2 path in the plane driven with a smooth speed profile after a static start,
+// height and attitude following the smooth terrain, plus seeded vibration (wheeled) or
+// sway and bob (handheld). Written once on a templated scalar: Pose() evaluates it in
+// doubles for the LiDAR rays, Kinematics() with jets for exact IMU measurements.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "sim/path_spline.h"
+#include "sim/terrain.h"
+
+namespace ealio::sim {
+
+enum class MotionStyle { kWheeled, kHandheld };
+
+struct TrajectoryParams {
+  std::vector<Eigen::Vector2d> waypoints;  // closed loop, driven in the listed order
+  double cruise_speed = 1.0;               // m/s
+  double speed_variation = 0.3;            // the speed dips to (1 - this) * cruise
+  double speed_period = 25.0;              // s, of the speed variation
+  double static_duration = 3.0;            // s at rest at the start (IMU initialisation)
+  double accel_duration = 4.0;             // s of the smooth start
+  double start_distance = 0.0;             // m along the path where the robot stands
+  double mount_height = 0.8;               // m, IMU above the smooth terrain
+  MotionStyle style = MotionStyle::kWheeled;
+  double vibration_height = 0.002;  // m, amplitude of the wheeled vertical vibration
+  double vibration_angle = 0.15;    // deg, amplitude of the wheeled pitch/roll vibration
+  double sway_angle = 8.0;          // deg, amplitude of the handheld rotations
+  double bob_height = 0.03;         // m, amplitude of the handheld walking bob
+};
+
+// The state of the body frame at one time, with exact derivatives.
+struct Kinematics {
+  double time = 0.0;
+  Eigen::Quaterniond q_world_body = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_world = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_world = Eigen::Vector3d::Zero();
+  Eigen::Vector3d omega_body = Eigen::Vector3d::Zero();  // angular velocity, body frame
+  Eigen::Vector3d alpha_body = Eigen::Vector3d::Zero();  // its time derivative, body frame
+};
+
+class Trajectory {
+ public:
+  // Throws SimError on invalid parameters; `seed` draws the vibration phases.
+  Trajectory(const TrajectoryParams& params, const TerrainParams& terrain, std::uint64_t seed);
+
+  // T_world_body at time t (seconds from the start of the sequence).
+  Eigen::Isometry3d Pose(double t) const;
+  Kinematics Evaluate(double t) const;
+  // Distance driven by time t.
+  double Distance(double t) const { return DistanceT(t); }
+  const TrajectoryParams& params() const { return params_; }
+  double path_length() const { return path_.length(); }
+
+ private:
+  struct Wave {
+    double amplitude, omega, phase;
+  };
+  template <typename T>
+  T DistanceT(const T& t) const;
+  template <typename T>
+  T SpeedT(const T& t) const;
+  template <typename T>
+  void Evaluate(const T& t, T p[3], T euler[3]) const;  // euler = yaw, pitch, roll (ZYX)
+  template <typename T>
+  T Waves(const std::vector<Wave>& waves, const T& t) const;
+
+  TrajectoryParams params_;
+  TerrainParams terrain_;
+  PathSpline path_;
+  std::vector<Wave> wave_z_, wave_yaw_, wave_pitch_, wave_roll_;
+};
+
+}  // namespace ealio::sim

@@ -1,0 +1,122 @@
+#include "lio/odometry.h"
+
+#include <gtest/gtest.h>
+
+#include "eval/evaluate.h"
+#include "sim_fixture.h"
+
+namespace ealio::lio {
+namespace {
+
+using testing::RunOdometry;
+using testing::ShortDemoSequence;
+using testing::SimConfig;
+using testing::Trajectory;
+
+double ApeRmse(const std::vector<Estimate>& estimates) {
+  eval::EvalParams params;
+  params.align = eval::AlignMode::kOrigin;
+  params.compute_rpe = false;
+  return eval::Evaluate(Trajectory(estimates), ShortDemoSequence().ground_truth, params)
+      .ape.trans.rmse;
+}
+
+class OdometryModes : public ::testing::TestWithParam<Mode> {};
+
+// Every mode tracks the short demo: one estimate per scan after initialisation, LiDAR used,
+// and an APE well below the demo's bound of 0.10 m.
+TEST_P(OdometryModes, TracksTheShortDemoSequence) {
+  Config config = SimConfig();
+  ApplyMode(GetParam(), &config.odometry);
+  const auto& seq = ShortDemoSequence();
+  const std::vector<Estimate> estimates = RunOdometry(seq.output.bag, config);
+  // 7 s at 10 Hz less the 1 s initialisation window.
+  EXPECT_GE(estimates.size(), 55u);
+  EXPECT_LE(estimates.size(), 70u);
+  int lidar_used = 0;
+  for (const Estimate& e : estimates) lidar_used += e.lidar_used;
+  EXPECT_GE(lidar_used, static_cast<int>(estimates.size()) - 2);
+  EXPECT_LT(ApeRmse(estimates), 0.10);
+  if (GetParam() == Mode::kBaseline) {
+    for (const Estimate& e : estimates) EXPECT_EQ(e.angle, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModes, OdometryModes,
+                         ::testing::Values(Mode::kBaseline, Mode::kAngle, Mode::kFull),
+                         [](const auto& info) { return std::string(ToString(info.param)); });
+
+TEST(Odometry, IsDeterministic) {
+  const Config config = SimConfig();
+  const auto a = RunOdometry(ShortDemoSequence().output.bag, config);
+  const auto b = RunOdometry(ShortDemoSequence().output.bag, config);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].time, b[i].time);
+    EXPECT_EQ(a[i].state.p_world_imu, b[i].state.p_world_imu);
+    EXPECT_EQ(a[i].state.q_world_imu.coeffs(), b[i].state.q_world_imu.coeffs());
+  }
+}
+
+class OdometryWindows : public ::testing::TestWithParam<int> {};
+
+// N = 1 and N > 1 both track, and marginalisation keeps the window (so the solve) at N states.
+TEST_P(OdometryWindows, TrackWithAConstantWindow) {
+  Config config = SimConfig();
+  config.odometry.estimator.window_size = GetParam();
+  Odometry odometry(config.odometry);
+  std::vector<Estimate> estimates;
+  int max_states = 0;
+  odometry.SetCallback([&](const Estimate& e) {
+    estimates.push_back(e);
+    max_states = std::max(max_states, odometry.window_states());
+  });
+  io::BagReader reader(ShortDemoSequence().output.bag, config.input);
+  io::BagMessage msg;
+  while (reader.Next(&msg)) {
+    if (msg.kind == io::BagMessageKind::kImu) odometry.AddImu(msg.imu);
+    if (msg.kind == io::BagMessageKind::kLidar) odometry.AddScan(msg.scan);
+  }
+  EXPECT_GE(estimates.size(), 55u);
+  EXPECT_EQ(max_states, GetParam());
+  EXPECT_LT(ApeRmse(estimates), 0.10);
+}
+
+INSTANTIATE_TEST_SUITE_P(Sizes, OdometryWindows, ::testing::Values(1, 3));
+
+TEST(Odometry, FullModeReportsDegeneracyAndMapChanges) {
+  const auto estimates = RunOdometry(ShortDemoSequence().output.bag, SimConfig());
+  int assessed = 0, inserted = 0;
+  for (const Estimate& e : estimates) {
+    if (!e.has_degeneracy) continue;
+    ++assessed;
+    inserted += e.inserted;
+    const auto& a = e.degeneracy.assessment;
+    EXPECT_GE(a.s_deg, 0.0);
+    EXPECT_LE(a.s_deg, 1.0);
+    EXPECT_GE(a.translation.kappa, 1.0);
+    EXPECT_EQ(e.inserted, !e.degeneracy.gated);
+  }
+  EXPECT_GE(assessed, 50);
+  EXPECT_GT(inserted, 0);
+}
+
+TEST(Odometry, DropsOutOfOrderMeasurementsWithAWarning) {
+  Odometry odometry(SimConfig().odometry);
+  odometry.AddImu({1.0, Eigen::Vector3d(0, 0, 9.8), Eigen::Vector3d::Zero()});
+  odometry.AddImu({0.5, Eigen::Vector3d(0, 0, 9.8), Eigen::Vector3d::Zero()});
+  odometry.AddImu({1.1, Eigen::Vector3d(NAN, 0, 9.8), Eigen::Vector3d::Zero()});
+  LidarScan scan;
+  scan.time_begin = 0.9;
+  scan.time_end = 1.0;
+  odometry.AddScan(scan);
+  odometry.AddScan(scan);  // the same time again
+  const auto warnings = odometry.TakeWarnings();
+  ASSERT_EQ(warnings.size(), 3u);
+  EXPECT_NE(warnings[0].find("did not increase"), std::string::npos);
+  EXPECT_NE(warnings[1].find("non-finite"), std::string::npos);
+  EXPECT_NE(warnings[2].find("scan time did not increase"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ealio::lio

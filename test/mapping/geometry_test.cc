@@ -1,0 +1,128 @@
+// The shared building blocks: voxel keys, covariance shape, and the scan grid.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+
+#include "mapping/covariance.h"
+#include "mapping/mapping_error.h"
+#include "mapping/point_grid.h"
+#include "mapping/voxel_key.h"
+
+namespace ealio::mapping {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+TEST(VoxelKeyTest, FloorsAndRejectsUnrepresentablePoints) {
+  VoxelKey k;
+  ASSERT_TRUE(KeyOf(Vector3d(0.49, -0.01, 1.0), 2.0, &k));
+  EXPECT_EQ(k, (VoxelKey{0, -1, 2}));
+  EXPECT_FALSE(KeyOf(Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0), 2.0, &k));
+  EXPECT_FALSE(KeyOf(Vector3d(0, std::numeric_limits<double>::infinity(), 0), 2.0, &k));
+  EXPECT_FALSE(KeyOf(Vector3d(0, 0, 1e12), 2.0, &k));
+  EXPECT_NE(HashKey({1, 2, 3}), HashKey({3, 2, 1}));
+  EXPECT_TRUE(VoxelCenter({0, -1, 2}, 0.5).isApprox(Vector3d(0.25, -0.25, 1.25)));
+}
+
+TEST(CovarianceTest, ShapeOfPlaneLineAndBlob) {
+  const SurfaceShape plane = AnalyzeCovariance(Vector3d(1.0, 0.0, 1.0).asDiagonal());
+  EXPECT_NEAR(std::abs(plane.normal.y()), 1.0, 1e-12);
+  EXPECT_NEAR(plane.planarity, 1.0, 1e-12);
+  const SurfaceShape line = AnalyzeCovariance(Vector3d(0.0, 0.0, 1.0).asDiagonal());
+  EXPECT_NEAR(line.planarity, 0.0, 1e-12);
+  const SurfaceShape blob = AnalyzeCovariance(Matrix3d::Identity());
+  EXPECT_NEAR(blob.planarity, 0.0, 1e-12);
+  EXPECT_EQ(AnalyzeCovariance(Matrix3d::Zero()).planarity, 0.0);
+  EXPECT_NEAR(Planarity(Vector3d(0.1, 0.5, 1.0)), 0.8, 1e-12);
+  EXPECT_NEAR(Planarity(Vector3d(0.0, 0.01, 1.0)), 1.0, 1e-12);  // a thin strip is planar
+}
+
+TEST(CovarianceTest, FastAndAccurateSolversAgree) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int t = 0; t < 50; ++t) {
+    Matrix3d a;
+    for (int i = 0; i < 9; ++i) a(i) = g(rng);
+    const Matrix3d c = a * Vector3d(1.0, 0.5, 1e-3).asDiagonal() * a.transpose();
+    const SurfaceShape s1 = AnalyzeCovariance(c, false);
+    const SurfaceShape s2 = AnalyzeCovariance(c, true);
+    EXPECT_GT(std::abs(s1.normal.dot(s2.normal)), 1.0 - 1e-9);
+    EXPECT_NEAR(s1.planarity, s2.planarity, 1e-9);
+  }
+}
+
+TEST(CovarianceTest, RegularisationKeepsEigenvectorsAndReplacesEigenvalues) {
+  const Matrix3d rot = Eigen::AngleAxisd(0.7, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Matrix3d c = rot * Vector3d(0.04, 0.01, 1e-5).asDiagonal() * rot.transpose();
+  const SurfaceShape s = AnalyzeCovariance(c);
+  EXPECT_GT(std::abs(s.normal.dot(rot.col(2))), 1.0 - 1e-9);
+  const Matrix3d r = RegularizeCovariance(s, Vector3d(1e-3, 1.0, 1.0));
+  EXPECT_NEAR(rot.col(2).dot(r * rot.col(2)), 1e-3, 1e-9);
+  EXPECT_NEAR(rot.col(0).dot(r * rot.col(0)), 1.0, 1e-9);
+  EXPECT_NEAR(rot.col(1).dot(r * rot.col(0)), 0.0, 1e-9);
+  EXPECT_LT((r - r.transpose()).norm(), 1e-12);
+}
+
+TEST(MomentSumsTest, MatchesTwoPassMeanAndCovarianceFarFromTheOrigin) {
+  const Vector3d far(1e5, -2e5, 30.0);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::vector<Vector3d> pts;
+  for (int i = 0; i < 100; ++i) pts.push_back(far + Vector3d(uni(rng), 0.1 * uni(rng), uni(rng)));
+  MomentSums sums(pts[0]);
+  for (const Vector3d& p : pts) sums.Add(p);
+  Vector3d mean = Vector3d::Zero();
+  for (const Vector3d& p : pts) mean += p - far;
+  mean = far + mean / pts.size();
+  Matrix3d cov = Matrix3d::Zero();
+  for (const Vector3d& p : pts) cov += (p - mean) * (p - mean).transpose();
+  cov /= pts.size();
+  EXPECT_EQ(sums.count(), 100);
+  EXPECT_LT((sums.Mean() - mean).norm(), 1e-9);
+  EXPECT_LT((sums.Covariance() - cov).norm(), 1e-9);
+}
+
+TEST(PointGridTest, NeighbourhoodHoldsEveryPointWithinOneCell) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uni(-3.0, 3.0);
+  std::vector<Vector3d> pts;
+  for (int i = 0; i < 2000; ++i) pts.emplace_back(uni(rng), uni(rng), uni(rng));
+  pts.emplace_back(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+  const PointGrid grid(pts, 0.7);
+  int total = 0;
+  for (int c = 0; c < grid.num_cells(); ++c) {
+    total += grid.cell_count(c);
+    EXPECT_EQ(grid.FindCell(grid.cell_key(c)), c);
+    if (c > 0) {
+      EXPECT_TRUE(grid.cell_key(c - 1) < grid.cell_key(c));
+    }
+  }
+  EXPECT_EQ(total, 2000);  // the NaN point is in no cell
+  EXPECT_EQ(grid.FindCell({1000, 0, 0}), -1);
+  for (int t = 0; t < 50; ++t) {
+    const Vector3d q(uni(rng), uni(rng), uni(rng));
+    std::vector<int> seen;
+    grid.ForEachNeighbor(q, [&seen](std::int32_t j) { seen.push_back(j); });
+    std::vector<int> cube;
+    grid.ForEachInCube(q, 0.5, [&cube](std::int32_t j) { cube.push_back(j); });
+    for (int j = 0; j < 2000; ++j) {
+      if ((pts[j] - q).norm() <= 0.7) {
+        EXPECT_NE(std::find(seen.begin(), seen.end(), j), seen.end()) << j;
+      }
+      if ((pts[j] - q).cwiseAbs().maxCoeff() <= 0.5) {
+        EXPECT_NE(std::find(cube.begin(), cube.end(), j), cube.end()) << j;
+      }
+    }
+    EXPECT_LE(cube.size(), seen.size());
+  }
+  EXPECT_THROW(PointGrid(pts, 0.0), MappingError);
+}
+
+}  // namespace
+}  // namespace ealio::mapping
