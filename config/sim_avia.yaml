@@ -45,7 +45,7 @@ normals:                         # multi-radius normals for the angle residual
   radii: [0.5, 1.0]              # m
   min_neighbors: 6
   max_angle_deg: 10.0            # the radii's normals must agree within this
-  min_planarity: 0.5
+  min_planarity: 0.9
 
 map:
   voxel_size: 0.5                # m

@@ -9,6 +9,8 @@
 // J_ambient * PlusJacobian leaves them untouched and sum(J^T J) read off Ceres is the 6x6
 // tangent Hessian. Consequently Ceres' HasCorrectPlusJacobianAt / HasCorrectMinusJacobianAt
 // invariants do not hold for this manifold, on purpose; every other invariant does.
+//
+// The speed-bias block [v, b_a, b_g] is plain Euclidean: it needs no manifold.
 #pragma once
 
 #include <ceres/manifold.h>

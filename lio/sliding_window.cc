@@ -66,15 +66,19 @@ struct SlidingWindowEstimator::LidarTerms {
                             angle_cross.size());
   }
 
-  // With no robust loss, all points of a type share one batched residual block (Ceres'
-  // per-block overhead dominates at thousands of points); a loss needs one block per point.
+  // With no robust loss, the points of a type share batched residual blocks (Ceres' per-block
+  // overhead dominates at thousands of points; bench/factors_benchmark.cc finds blocks of 256
+  // fastest, as one block of thousands falls out of cache); a loss needs a block per point.
+  static constexpr size_t kBatchSize = 256;
   template <class Term>
   void AddTo(ceres::Problem* problem, double* pose, const std::vector<Term>& terms,
              const factors::LossParams& loss, std::vector<ceres::ResidualBlockId>* out) {
     if (terms.empty()) return;
     if (loss.type == factors::LossType::kNone) {
-      blocks.push_back({std::make_unique<factors::BatchFactor<Term>>(terms), nullptr});
-      out->push_back(problem->AddResidualBlock(blocks.back().cost.get(), nullptr, pose));
+      for (auto& cost : factors::MakeBatchFactors(terms, kBatchSize)) {
+        blocks.push_back({std::move(cost), nullptr});
+        out->push_back(problem->AddResidualBlock(blocks.back().cost.get(), nullptr, pose));
+      }
       return;
     }
     for (const Term& term : terms) {

@@ -19,4 +19,7 @@ fi
 jobs=$(nproc)
 cmake -S . -B "$build_dir" "${cmake_args[@]}"
 cmake --build "$build_dir" -j "$jobs"
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+ctest_args=()
+# The suite smoke is a Release-speed job; under the sanitizers it only repeats the apps tests.
+[ "$build_dir" = build-asan ] && ctest_args=(-LE suite)
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" "${ctest_args[@]}"

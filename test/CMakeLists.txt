@@ -39,6 +39,15 @@ if(EALIO_BUILD_APPS)
   endforeach()
 endif()
 
+# The suite runner's smoke: the demo sequence once per mode, producing the tables' files.
+if(EALIO_BUILD_APPS)
+  add_test(NAME suite_runner_quick
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/run_suite.py --quick
+      --build ${PROJECT_BINARY_DIR} --cache ${PROJECT_BINARY_DIR}/test_data/suite
+      --out ${CMAKE_CURRENT_BINARY_DIR}/suite_quick)
+  set_tests_properties(suite_runner_quick PROPERTIES LABELS suite TIMEOUT 900)
+endif()
+
 # A separate project builds against the installed tree with find_package(ealio).
 add_test(NAME consumer_find_package
   COMMAND ${CMAKE_COMMAND}

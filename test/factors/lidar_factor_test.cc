@@ -1,6 +1,7 @@
 // Jacobian and behaviour tests of the LiDAR residuals (GICP, point-to-plane, angle), each in
 // its per-point and batched shape.
 #include <memory>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -102,6 +103,9 @@ struct Case {
   bool batched;
   std::string name;
 };
+
+// gtest prints the case by its name instead of its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class LidarFactorTest : public ::testing::TestWithParam<Case> {
  protected:

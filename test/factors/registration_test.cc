@@ -4,6 +4,7 @@
 // fitted plane for point-to-plane and angle), recomputed at every outer iteration.
 #include <cmath>
 #include <memory>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -108,6 +109,9 @@ struct Mode {
   std::string name;
   double max_angle_deg = 0.1;
 };
+
+// gtest prints the case by its name instead of its bytes.
+void PrintTo(const Mode& c, std::ostream* os) { *os << c.name; }
 
 class RegistrationTest : public ::testing::TestWithParam<Mode> {
  protected:

@@ -14,6 +14,12 @@
 #include "mapping/voxel_map.h"
 #include "test/mapping/scenes.h"
 
+// GCC's -Wmismatched-new-delete takes the free() in the replaced operator delete, once
+// inlined, for a mismatch with the new-expression it frees; the pairing is correct here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace

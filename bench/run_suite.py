@@ -1,0 +1,220 @@
+#!/usr/bin/python3
+"""The suite runner: the paper's tables on ealio's simulated suite.
+
+Generates each sequence of a suite once (cached by name and seed), runs ealio in every mode
+R times, evaluates each run against the simulator's ground truth (origin alignment, as the
+iG-LIO and EA-LIO papers do on BotanicGarden), and writes into the results folder:
+  ape_rmse.md, ape_max.md, ape_mean.md   the paper's three tables (best per row in bold),
+                                         with the average reduction of full against baseline
+  timing.md                              per-scan time median/p99, real-time factor, stage
+                                         breakdown, peak resident memory
+  ape_table.csv, results.json            every number, per run
+  machine.txt                            CPU, cores, compiler, build type
+
+  bench/run_suite.py [--suite default] [--modes baseline,angle,full] [--repeat 5]
+                     [--build build] [--cache data/suite] [--out results] [--quick]
+--quick runs the short demo sequence once per mode (the CI smoke).
+"""
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def parse_args():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--suite", default="default")
+    p.add_argument("--sequences", default="", help="comma-separated subset (default: all)")
+    p.add_argument("--modes", default="baseline,angle,full")
+    p.add_argument("--repeat", type=int, default=5)
+    p.add_argument("--build", default=os.path.join(ROOT, "build"))
+    p.add_argument("--config", default=os.path.join(ROOT, "config", "sim_avia.yaml"))
+    p.add_argument("--cache", default=os.path.join(ROOT, "data", "suite"))
+    p.add_argument("--out", default=os.path.join(ROOT, "results"))
+    p.add_argument("--quick", action="store_true", help="the demo sequence, once per mode")
+    return p.parse_args()
+
+
+def run(cmd, log):
+    """Runs cmd, appending its output to log; returns (wall seconds, peak RSS in MB)."""
+    t0 = time.monotonic()
+    with open(log, "a") as f:
+        f.write("$ " + " ".join(cmd) + "\n")
+        f.flush()
+        proc = subprocess.Popen(cmd, stdout=f, stderr=subprocess.STDOUT)
+        _, status, usage = os.wait4(proc.pid, 0)
+    if os.waitstatus_to_exitcode(status) != 0:
+        sys.exit("run_suite: command failed (see %s): %s" % (log, " ".join(cmd)))
+    return time.monotonic() - t0, usage.ru_maxrss / 1024.0
+
+
+def suite_sequences(args):
+    """(name, seed) of the suite's sequences, read from its YAML file."""
+    import yaml  # Debian's python3-yaml
+    path = args.suite if args.suite.endswith(".yaml") else os.path.join(
+        ROOT, "config", "suites", args.suite + ".yaml")
+    with open(path) as f:
+        suite = yaml.safe_load(f)
+    return [(s["name"], str(s.get("seed", 1))) for s in suite["sequences"]]
+
+
+def app(args, name):
+    return os.path.join(args.build, "apps", name)
+
+
+def generate(args, name, seed, log):
+    folder = os.path.join(args.cache, "%s_seed%s" % (name, seed))
+    if not os.path.exists(os.path.join(folder, "meta.yaml")):
+        run([app(args, "ealio_sim"), "--suite", args.suite, "--sequence", name, "--out", folder],
+            log)
+    return folder
+
+
+def run_mode(args, data, run_dir, mode, log):
+    wall, rss = run([app(args, "ealio_run"), "--bag", os.path.join(data, "sequence.bag"),
+                     "--config", args.config, "--out", run_dir, "--mode", mode,
+                     "--progress=false"], log)
+    run([app(args, "ealio_eval"), "--est", os.path.join(run_dir, "trajectory.tum"),
+         "--ref", os.path.join(data, "ground_truth.tum"), "--align", "origin", "--delta", "0",
+         "--out", run_dir], log)
+    with open(os.path.join(run_dir, "ape.json")) as f:
+        ape = json.load(f)["ape_trans"]
+    with open(os.path.join(run_dir, "summary.json")) as f:
+        summary = json.load(f)
+    return {"rmse": ape["rmse"], "max": ape["max"], "mean": ape["mean"], "wall_s": wall,
+            "peak_rss_mb": rss, "summary": summary, "trajectory": trajectory_bytes(run_dir)}
+
+
+def trajectory_bytes(run_dir):
+    with open(os.path.join(run_dir, "trajectory.tum"), "rb") as f:
+        return f.read()
+
+
+def table(results, seqs, modes, metric):
+    """A Markdown table of metric per sequence x mode, best per row in bold."""
+    lines = ["| sequence | " + " | ".join(modes) + " |",
+             "|---|" + "---|" * len(modes)]
+    for name, _ in seqs:
+        vals = [statistics.mean(r[metric] for r in results[name][m]) for m in modes]
+        best = min(vals)
+        cells = [("**%.3f**" if v == best else "%.3f") % v for v in vals]
+        lines.append("| %s | %s |" % (name, " | ".join(cells)))
+    if "baseline" in modes and "full" in modes:
+        red = []
+        for name, _ in seqs:
+            b = statistics.mean(r[metric] for r in results[name]["baseline"])
+            f = statistics.mean(r[metric] for r in results[name]["full"])
+            red.append((b - f) / b * 100.0 if b > 0 else 0.0)
+        lines.append("")
+        lines.append("Average reduction of full against baseline: %.1f %%" % statistics.mean(red))
+    return "\n".join(lines) + "\n"
+
+
+def timing_table(results, seqs, modes):
+    lines = ["| sequence | mode | median ms | p99 ms | real-time x | preprocess | associate |"
+             " solve | degeneracy | map | peak RSS MB |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, _ in seqs:
+        for m in modes:
+            r = results[name][m][0]
+            s = r["summary"]
+            st = s["stage_mean_ms"]
+            rtf = s["duration_s"] / r["wall_s"] if r["wall_s"] > 0 else 0.0
+            lines.append("| %s | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f | %.1f | %.0f |"
+                         % (name, m, s["time_ms"]["median"], s["time_ms"]["p99"], rtf,
+                            st["preprocess"] + st["undistort"], st["associate"], st["solve"],
+                            st["degeneracy"], st["map"], max(x["peak_rss_mb"] for x in results[name][m])))
+    return "\n".join(lines) + "\n"
+
+
+def machine_line(args):
+    cpu = platform.processor()
+    try:
+        with open("/proc/cpuinfo") as f:
+            cpu = [l.split(":", 1)[1].strip() for l in f if l.startswith("model name")][0]
+    except (OSError, IndexError):
+        pass
+    build_type = "?"
+    try:
+        with open(os.path.join(args.build, "CMakeCache.txt")) as f:
+            for l in f:
+                if l.startswith("CMAKE_BUILD_TYPE:"):
+                    build_type = l.split("=", 1)[1].strip()
+                if l.startswith("CMAKE_CXX_COMPILER:"):
+                    compiler = l.split("=", 1)[1].strip()
+    except OSError:
+        compiler = "?"
+    cxx = subprocess.run([compiler, "--version"], capture_output=True, text=True).stdout.split("\n")[0]
+    return "%s, %d cores, %s, %s build" % (cpu, os.cpu_count(), cxx, build_type)
+
+
+def main():
+    args = parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    log = os.path.join(args.out, "run_suite.log")
+    open(log, "w").close()
+    modes = args.modes.split(",")
+    repeat = 1 if args.quick else args.repeat
+    seqs = suite_sequences(args)
+    if args.quick:
+        seqs = [s for s in seqs if s[0] == "demo"]
+    else:
+        wanted = args.sequences.split(",") if args.sequences else None
+        seqs = [s for s in seqs if (s[0] in wanted if wanted else s[0] != "demo")]
+    if not seqs:
+        sys.exit("run_suite: no sequence selected")
+    results, nondeterministic = {}, []
+    for name, seed in seqs:
+        print("run_suite: %s (seed %s)" % (name, seed), flush=True)
+        data = generate(args, name, seed, log)
+        results[name] = {}
+        for m in modes:
+            runs = []
+            for k in range(repeat):
+                runs.append(run_mode(args, data, os.path.join(args.out, "runs", name, "%s_%d" % (m, k)), m, log))
+                print("  %-8s run %d: APE RMSE %.3f m, median %.1f ms/scan" % (
+                    m, k, runs[-1]["rmse"], runs[-1]["summary"]["time_ms"]["median"]), flush=True)
+            if any(r["trajectory"] != runs[0]["trajectory"] for r in runs):
+                nondeterministic.append("%s/%s" % (name, m))
+            results[name][m] = runs
+    write_outputs(args, results, seqs, modes, nondeterministic)
+
+
+def write_outputs(args, results, seqs, modes, nondeterministic):
+    titles = {"rmse": "APE RMSE (m)", "max": "APE max (m)", "mean": "APE mean (m)"}
+    for metric, title in titles.items():
+        with open(os.path.join(args.out, "ape_%s.md" % metric), "w") as f:
+            f.write("# %s, origin alignment\n\n" % title + table(results, seqs, modes, metric))
+    with open(os.path.join(args.out, "timing.md"), "w") as f:
+        f.write("# Per-scan time (first run of each mode)\n\n" + timing_table(results, seqs, modes))
+    with open(os.path.join(args.out, "ape_table.csv"), "w") as f:
+        f.write("sequence,mode,rmse,mean,max\n")
+        for name, _ in seqs:
+            for m in modes:
+                rs = results[name][m]
+                f.write("%s,%s,%.6f,%.6f,%.6f\n" % (name, m, statistics.mean(r["rmse"] for r in rs),
+                                                     statistics.mean(r["mean"] for r in rs),
+                                                     statistics.mean(r["max"] for r in rs)))
+    machine = machine_line(args)
+    with open(os.path.join(args.out, "machine.txt"), "w") as f:
+        f.write(machine + "\n")
+    for rs in results.values():
+        for runs in rs.values():
+            for r in runs:
+                r.pop("trajectory")
+    with open(os.path.join(args.out, "results.json"), "w") as f:
+        json.dump({"machine": machine, "nondeterministic": nondeterministic, "results": results}, f, indent=1)
+    print(open(os.path.join(args.out, "ape_rmse.md")).read())
+    print("machine: " + machine)
+    if nondeterministic:
+        print("run_suite: repeated runs differed for: " + ", ".join(nondeterministic))
+    print("run_suite: tables in " + args.out)
+
+
+if __name__ == "__main__":
+    main()
