@@ -76,6 +76,9 @@ def read_csv_columns(path, required):
         columns = {name: [] for name in reader.fieldnames}
         for number, row in enumerate(reader, 2):
             for name in reader.fieldnames:
+                if row[name] in ("", None):  # no value, e.g. the scores of an IMU-only scan
+                    columns[name].append(float("nan"))
+                    continue
                 try:
                     columns[name].append(float(row[name]))
                 except (TypeError, ValueError):
