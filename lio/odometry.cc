@@ -147,7 +147,8 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   e.timings.undistort = MsSince(t0);
 
   t0 = Clock::now();
-  const PreparedScan prepared = preparation_.Prepare(scan.time_end, points);
+  const PreparedScan prepared =
+      preparation_.Prepare(scan.time_end, points, params_.estimator.mode != Mode::kBaseline);
   e.timings.preprocess = MsSince(t0);
   e.points_filtered = prepared.stats.filtered;
   e.points_downsampled = prepared.stats.downsampled;

@@ -1,6 +1,11 @@
 #include "lio/scan_preparation.h"
 
 namespace ealio::lio {
+namespace {
+
+constexpr double kNormalCloudVoxel = 0.1;  // m
+
+}  // namespace
 
 ScanPreparation::ScanPreparation(const mapping::PreprocessParams& preprocess,
                                  const mapping::NormalParams& normals,
@@ -8,12 +13,21 @@ ScanPreparation::ScanPreparation(const mapping::PreprocessParams& preprocess,
     : preprocess_(preprocess), normals_(normals), T_imu_lidar_(T_imu_lidar) {}
 
 PreparedScan ScanPreparation::Prepare(double time,
-                                      const std::vector<Eigen::Vector3d>& points_lidar_end) const {
+                                      const std::vector<Eigen::Vector3d>& points_lidar_end,
+                                      bool with_normals) const {
   // Ranges, the blind zone and the normals' viewpoint are the LiDAR's, so this runs in its
   // frame; only the results move to the body frame.
   const mapping::PreprocessedScan pre = mapping::Preprocess(points_lidar_end, preprocess_);
-  const std::vector<mapping::MultiRadiusNormal> normals =
-      normals_.Compute(pre.points, pre.filtered, Eigen::Vector3d::Zero());
+  std::vector<mapping::MultiRadiusNormal> normals(pre.points.size());
+  if (with_normals) {
+    // The regions are fitted to the scan thinned to a fine grid: the same surfaces, a fraction
+    // of the neighbours to visit (normals were most of the per-scan time at full resolution).
+    mapping::PreprocessParams fine = preprocess_;
+    fine.voxel_size = kNormalCloudVoxel;
+    fine.estimate_covariance = false;
+    normals = normals_.Compute(pre.points, mapping::Preprocess(pre.filtered, fine).points,
+                               Eigen::Vector3d::Zero());
+  }
   const Eigen::Matrix3d R = T_imu_lidar_.linear();
   PreparedScan out;
   out.stats = pre.stats;

@@ -26,8 +26,10 @@ class ScanPreparation {
   ScanPreparation(const mapping::PreprocessParams& preprocess, const mapping::NormalParams& normals,
                   const Eigen::Isometry3d& T_imu_lidar);
 
-  // `points_lidar_end`: the scan's points in the LiDAR frame at the scan end time.
-  PreparedScan Prepare(double time, const std::vector<Eigen::Vector3d>& points_lidar_end) const;
+  // `points_lidar_end`: the scan's points in the LiDAR frame at the scan end time. Normals are
+  // estimated only when `with_normals` (the angle residual needs them; the baseline does not).
+  PreparedScan Prepare(double time, const std::vector<Eigen::Vector3d>& points_lidar_end,
+                       bool with_normals) const;
 
  private:
   mapping::PreprocessParams preprocess_;

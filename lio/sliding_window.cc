@@ -240,7 +240,9 @@ void SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool final_
   }
 
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  // Sparse: each LiDAR row touches 6 of the window's 16 N columns; the dense normal equations
+  // spent more time multiplying zeros than the rest of the solve (measured: 2x slower).
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   options.max_num_iterations = e.solver_iterations;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
