@@ -1,5 +1,7 @@
 # Every bench/<name>_benchmark.cc is one Google Benchmark executable ealio_<name>_benchmark.
 find_package(benchmark REQUIRED)
+# The degeneracy benchmark times the Hessian read off real Ceres factors.
+set(EALIO_BENCH_EXTRA_degeneracy ealio::factors)
 file(GLOB _benches CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cc")
 foreach(_src IN LISTS _benches)
   get_filename_component(_name ${_src} NAME_WE)
@@ -7,7 +9,7 @@ foreach(_src IN LISTS _benches)
   # A module's benchmark links that module only (and through it the floors below).
   string(REGEX REPLACE "_benchmark$" "" _module ${_name})
   if(TARGET ealio_lib_${_module})
-    set(_lib ealio::${_module})
+    set(_lib ealio::${_module} ${EALIO_BENCH_EXTRA_${_module}})
   else()
     set(_lib ealio::ealio)
   endif()
