@@ -18,6 +18,9 @@ if(EALIO_SANITIZERS)
   list(JOIN EALIO_SANITIZERS "," _ealio_san)
   add_compile_options(-fsanitize=${_ealio_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${_ealio_san})
+  # Eigen stops trusting malloc's alignment under AddressSanitizer and then frees with its own
+  # header; objects crossing into Debian's uninstrumented Ceres would be freed wrongly.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 include(GNUInstallDirs)

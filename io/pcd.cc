@@ -91,9 +91,10 @@ std::vector<PcdPoint> ReadPcd(const std::string& path) {
   bool has_xyz = false;
   for (const auto& f : blob.fields) has_xyz = has_xyz || f.name == "z";
   if (!has_xyz) throw IoError(IoErrorCode::kBadFormat, "PCD '" + path + "' has no x y z fields");
+  std::vector<PcdPoint> points;
+  if (blob.width * blob.height == 0) return points;  // PCL's conversion indexes an empty cloud
   pcl::PointCloud<pcl::PointXYZI> cloud;
   pcl::fromPCLPointCloud2(blob, cloud);
-  std::vector<PcdPoint> points;
   points.reserve(cloud.size());
   for (const auto& p : cloud) points.push_back(PcdPoint{{p.x, p.y, p.z}, p.intensity});
   return points;

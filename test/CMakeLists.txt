@@ -49,12 +49,13 @@ if(EALIO_BUILD_APPS)
 endif()
 
 # A separate project builds against the installed tree with find_package(ealio).
+string(REPLACE ";" "," _ealio_sanitizers "${EALIO_SANITIZERS}")
 add_test(NAME consumer_find_package
   COMMAND ${CMAKE_COMMAND}
     -DEALIO_BINARY_DIR=${PROJECT_BINARY_DIR}
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
-    -DSANITIZERS=${EALIO_SANITIZERS}
+    -DSANITIZERS=${_ealio_sanitizers}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_find_package PROPERTIES LABELS consumer TIMEOUT 900)

@@ -9,8 +9,8 @@ if(NOT _rc EQUAL 0)
 endif()
 set(_flags "")
 if(SANITIZERS)
-  string(REPLACE ";" "," _san "${SANITIZERS}")
-  set(_flags "-fsanitize=${_san}")
+  # The same instrumentation and Eigen allocation rule as the installed libraries.
+  set(_flags "-fsanitize=${SANITIZERS} -DEIGEN_MALLOC_ALREADY_ALIGNED=1")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S "${CONSUMER_SOURCE_DIR}" -B "${WORK_DIR}/build"
   -DCMAKE_PREFIX_PATH=${_prefix} -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
