@@ -1,7 +1,4 @@
 // ealio_run as a user runs it: exit codes, messages and the run folder.
-#include <sys/wait.h>
-
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -10,27 +7,17 @@
 
 #include "../lio/sim_fixture.h"
 #include "io/trajectory.h"
+#include "test/common/run_command.h"
 
 namespace ealio {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
+using testing::CommandResult;
 
-Result RunApp(const std::string& args) {
-  const std::string cmd = std::string(EALIO_BINARY_DIR) + "/apps/ealio_run " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  while (fgets(buf, sizeof(buf), pipe)) r.output += buf;
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+CommandResult RunApp(const std::string& args) {
+  return testing::RunCommand(std::string(EALIO_BINARY_DIR) + "/apps/ealio_run " + args);
 }
 
 std::string Config() { return std::string(EALIO_SOURCE_DIR) + "/config/sim_avia.yaml"; }
@@ -52,9 +39,9 @@ int CountLines(const std::string& path) {
 TEST(EalioRun, WritesTheRunFolder) {
   const std::string out = TempDir("ok");
   const auto& seq = lio::testing::ShortDemoSequence();
-  const Result r = RunApp("--bag " + seq.output.bag + " --config " + Config() + " --out " + out +
-                          " --progress=false");
-  ASSERT_EQ(r.code, 0) << r.output;
+  const CommandResult r = RunApp("--bag " + seq.output.bag + " --config " + Config() + " --out " +
+                                 out + " --progress=false");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto poses = io::ReadTum(out + "/trajectory.tum");
   EXPECT_GE(poses.size(), 55u);
   EXPECT_EQ(CountLines(out + "/scans.csv"), static_cast<int>(poses.size()) + 1);  // + header
@@ -68,8 +55,8 @@ TEST(EalioRun, WritesTheRunFolder) {
 
 TEST(EalioRun, MissingBagIsAClearError) {
   const std::string out = TempDir("missing");
-  const Result r = RunApp("--bag /nonexistent.bag --config " + Config() + " --out " + out);
-  EXPECT_NE(r.code, 0);
+  const CommandResult r = RunApp("--bag /nonexistent.bag --config " + Config() + " --out " + out);
+  EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("/nonexistent.bag"), std::string::npos) << r.output;
   // What was set up is kept and says why the run stopped.
   std::ifstream summary(out + "/summary.json");
@@ -83,17 +70,19 @@ TEST(EalioRun, ConfigErrorsNameTheKey) {
   fs::create_directories(out);
   const std::string cfg = out + "/bad.yaml";
   std::ofstream(cfg) << "estimator:\n  windowsize: 2\n";
-  const Result r = RunApp("--bag x.bag --config " + cfg + " --out " + out + "/run");
-  EXPECT_EQ(r.code, 2);
+  const CommandResult r = RunApp("--bag x.bag --config " + cfg + " --out " + out + "/run");
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("estimator.windowsize"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("bad.yaml"), std::string::npos) << r.output;
-  const Result missing = RunApp("--bag x.bag --config /nonexistent.yaml --out " + out + "/run");
-  EXPECT_EQ(missing.code, 2);
-  const Result mode = RunApp("--bag x.bag --config " + Config() + " --mode fastest --out " + out);
-  EXPECT_EQ(mode.code, 2);
+  const CommandResult missing =
+      RunApp("--bag x.bag --config /nonexistent.yaml --out " + out + "/run");
+  EXPECT_EQ(missing.exit_code, 2);
+  const CommandResult mode =
+      RunApp("--bag x.bag --config " + Config() + " --mode fastest --out " + out);
+  EXPECT_EQ(mode.exit_code, 2);
   EXPECT_NE(mode.output.find("fastest"), std::string::npos) << mode.output;
-  const Result none = RunApp("");
-  EXPECT_EQ(none.code, 2);
+  const CommandResult none = RunApp("");
+  EXPECT_EQ(none.exit_code, 2);
   fs::remove_all(out);
 }
 

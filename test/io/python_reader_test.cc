@@ -10,24 +10,14 @@
 #include "io/bag_reader.h"
 #include "io/bag_writer.h"
 #include "io_test_util.h"
+#include "test/common/run_command.h"
 
 namespace ealio::io {
 namespace {
 
-std::string RunCommand(const std::string& command, int* status) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 512> buf;
-  while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  *status = pclose(pipe);
-  return out;
-}
-
 TEST(PythonRosbag, ReadsWhatBagWriterWrote) {
-  int status = -1;
-  RunCommand("/usr/bin/python3 -c 'import rosbag' 2>/dev/null", &status);
-  if (status != 0) GTEST_SKIP() << "/usr/bin/python3 cannot import rosbag (python3-rosbag)";
+  if (ealio::testing::RunCommand("/usr/bin/python3 -c 'import rosbag'").exit_code != 0)
+    GTEST_SKIP() << "/usr/bin/python3 cannot import rosbag (python3-rosbag)";
   for (BagCompression c : {BagCompression::kNone, BagCompression::kBz2, BagCompression::kLz4}) {
     const std::string path = testing::TempPath("py.bag");
     const double t0 = 1600000000.0;
@@ -43,8 +33,8 @@ TEST(PythonRosbag, ReadsWhatBagWriterWrote) {
       pose.p.y() = 2.5;
       w.WritePose("/gt_poses", pose, "world");
     }
-    const std::string out = RunCommand(
-        "/usr/bin/python3 " EALIO_SOURCE_DIR "/test/io/read_bag.py '" + path + "' 2>&1", &status);
+    const auto [status, out] = ealio::testing::RunCommand(
+        "/usr/bin/python3 " EALIO_SOURCE_DIR "/test/io/read_bag.py '" + path + "'");
     ASSERT_EQ(status, 0) << out;
     EXPECT_NE(out.find("topic /livox/imu sensor_msgs/Imu 7\n"), std::string::npos) << out;
     EXPECT_NE(out.find("topic /livox/lidar livox_ros_driver/CustomMsg 1\n"), std::string::npos);

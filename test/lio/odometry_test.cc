@@ -71,12 +71,7 @@ TEST_P(OdometryWindows, TrackWithAConstantWindow) {
     estimates.push_back(e);
     max_states = std::max(max_states, odometry.window_states());
   });
-  io::BagReader reader(ShortDemoSequence().output.bag, config.input);
-  io::BagMessage msg;
-  while (reader.Next(&msg)) {
-    if (msg.kind == io::BagMessageKind::kImu) odometry.AddImu(msg.imu);
-    if (msg.kind == io::BagMessageKind::kLidar) odometry.AddScan(msg.scan);
-  }
+  testing::FeedBag(ShortDemoSequence().output.bag, config, &odometry);
   EXPECT_GE(estimates.size(), 55u);
   EXPECT_EQ(max_states, GetParam());
   EXPECT_LT(ApeRmse(estimates), 0.10);

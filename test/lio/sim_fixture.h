@@ -54,15 +54,20 @@ inline Config SimConfig() {
   return LoadConfig(std::string(EALIO_SOURCE_DIR) + "/config/sim_avia.yaml");
 }
 
-// Streams a bag through a fresh Odometry and returns every estimate.
-inline std::vector<Estimate> RunOdometry(const std::string& bag, const Config& config) {
-  Odometry odometry(config.odometry);
+// Streams a bag's IMU samples and scans into `odometry`.
+inline void FeedBag(const std::string& bag, const Config& config, Odometry* odometry) {
   io::BagReader reader(bag, config.input);
   io::BagMessage msg;
   while (reader.Next(&msg)) {
-    if (msg.kind == io::BagMessageKind::kImu) odometry.AddImu(msg.imu);
-    if (msg.kind == io::BagMessageKind::kLidar) odometry.AddScan(msg.scan);
+    if (msg.kind == io::BagMessageKind::kImu) odometry->AddImu(msg.imu);
+    if (msg.kind == io::BagMessageKind::kLidar) odometry->AddScan(msg.scan);
   }
+}
+
+// Streams a bag through a fresh Odometry and returns every estimate.
+inline std::vector<Estimate> RunOdometry(const std::string& bag, const Config& config) {
+  Odometry odometry(config.odometry);
+  FeedBag(bag, config, &odometry);
   return odometry.Poll();
 }
 

@@ -1,31 +1,19 @@
 // A generated sequence is a real ROS bag: ealio_bag_info and ROS's own Python reader (Debian's
 // python3-rosbag) both read it.
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "sim/sequence.h"
+#include "test/common/run_command.h"
 
 namespace ealio::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string RunCommand(const std::string& cmd, int* code) {
-  std::string out;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  if (!pipe) return out;
-  char buf[4096];
-  while (fgets(buf, sizeof(buf), pipe)) out += buf;
-  const int status = pclose(pipe);
-  *code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
 
 const SequenceOutput& GeneratedBag() {
   static const SequenceOutput out = [] {
@@ -45,9 +33,8 @@ const SequenceOutput& GeneratedBag() {
 }
 
 TEST(GeneratedBag, PassesEalioBagInfo) {
-  int code = -1;
-  const std::string out = RunCommand(
-      std::string(EALIO_BINARY_DIR) + "/apps/ealio_bag_info --bag " + GeneratedBag().bag, &code);
+  const auto [code, out] = testing::RunCommand(std::string(EALIO_BINARY_DIR) +
+                                               "/apps/ealio_bag_info --bag " + GeneratedBag().bag);
   ASSERT_EQ(code, 0) << out;
   for (const char* topic :
        {"/livox/lidar", "/livox/imu", "/imu/data", "/velodyne_points", "/gt_poses"}) {
@@ -57,11 +44,11 @@ TEST(GeneratedBag, PassesEalioBagInfo) {
 }
 
 TEST(GeneratedBag, PassesTheRosPythonReader) {
-  int code = -1;
-  RunCommand("/usr/bin/python3 -c 'import rosbag'", &code);
-  if (code != 0) GTEST_SKIP() << "Debian's python3-rosbag is not installed";
-  const std::string out = RunCommand(
-      "/usr/bin/python3 " EALIO_SOURCE_DIR "/test/io/read_bag.py " + GeneratedBag().bag, &code);
+  if (testing::RunCommand("/usr/bin/python3 -c 'import rosbag'").exit_code != 0) {
+    GTEST_SKIP() << "Debian's python3-rosbag is not installed";
+  }
+  const auto [code, out] = testing::RunCommand(
+      "/usr/bin/python3 " EALIO_SOURCE_DIR "/test/io/read_bag.py " + GeneratedBag().bag);
   ASSERT_EQ(code, 0) << out;
   EXPECT_NE(out.find("topic /livox/lidar livox_ros_driver/CustomMsg 25\n"), std::string::npos)
       << out;
