@@ -19,17 +19,31 @@ constexpr double kGlW[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704
 
 }  // namespace
 
-PathSpline::PathSpline(const std::vector<Eigen::Vector2d>& waypoints) {
+// An interpolating cubic overshoots where a long chord meets a short one (a 60 m straight
+// into a 2 m U-turn swings 5 m wide, through a tunnel wall). Knots at most kMaxKnotSpacing
+// apart keep neighbouring chords comparable, so the path stays near the polyline the scene
+// author drew.
+std::vector<Eigen::Vector2d> PathSpline::Knots(const std::vector<Eigen::Vector2d>& waypoints) {
   const int n = static_cast<int>(waypoints.size());
   if (n < 3) throw SimError("trajectory: a closed path needs at least 3 waypoints");
-  std::vector<double> h(n);
+  std::vector<Eigen::Vector2d> knots;
   for (int k = 0; k < n; ++k) {
-    h[k] = (waypoints[(k + 1) % n] - waypoints[k]).norm();
-    if (h[k] < 1e-3) {
+    const Eigen::Vector2d a = waypoints[k], b = waypoints[(k + 1) % n];
+    if ((b - a).norm() < 1e-3) {
       throw SimError("trajectory: waypoints " + std::to_string(k) + " and " +
                      std::to_string((k + 1) % n) + " coincide");
     }
+    const int pieces = static_cast<int>(std::ceil((b - a).norm() / kMaxKnotSpacing));
+    for (int i = 0; i < pieces; ++i) knots.push_back(a + (b - a) * (double(i) / pieces));
   }
+  return knots;
+}
+
+PathSpline::PathSpline(const std::vector<Eigen::Vector2d>& waypoint_list) {
+  const std::vector<Eigen::Vector2d> waypoints = Knots(waypoint_list);
+  const int n = static_cast<int>(waypoints.size());
+  std::vector<double> h(n);
+  for (int k = 0; k < n; ++k) h[k] = (waypoints[(k + 1) % n] - waypoints[k]).norm();
   // Periodic spline: h_{k-1} M_{k-1} + 2 (h_{k-1} + h_k) M_k + h_k M_{k+1} = 6 (slope_k -
   // slope_{k-1}), solved for the second derivatives M (cyclic, so a small dense system).
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);

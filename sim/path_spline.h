@@ -1,6 +1,6 @@
-// A closed C2 path in the ground plane: the periodic cubic spline through waypoints with
-// chord-length knots, reparameterised by arc length so that a speed profile along it is the
-// robot's true speed.
+// A closed C2 path in the ground plane: the periodic cubic spline through waypoints (each
+// chord split into pieces of at most kMaxKnotSpacing) with chord-length knots, reparameterised by
+// arc length so that a speed profile along it is the robot's true speed.
 #pragma once
 
 #include <vector>
@@ -34,7 +34,10 @@ class PathSpline {
   // Segment and local parameter at arc length s (wrapped).
   void Locate(double s, int* k, double* tau) const;
 
-  static constexpr int kSub = 16;  // arc-length table entries per segment
+  static std::vector<Eigen::Vector2d> Knots(const std::vector<Eigen::Vector2d>& waypoints);
+
+  static constexpr double kMaxKnotSpacing = 5.0;  // m
+  static constexpr int kSub = 16;                 // arc-length table entries per segment
   std::vector<Segment> segments_;
   std::vector<double> table_;  // cumulative arc length at each sub-knot, size n*kSub + 1
   double total_length_ = 0.0;

@@ -126,6 +126,8 @@ void Trajectory::Evaluate(const T& t, T p[3], T euler[3]) const {
   euler[0] = yaw, euler[1] = pitch, euler[2] = roll;
 }
 
+double Trajectory::Distance(double t) const { return DistanceT(t); }
+
 Eigen::Isometry3d Trajectory::Pose(double t) const {
   double p[3], e[3];
   Evaluate(t, p, e);

@@ -54,7 +54,7 @@ class Trajectory {
   Eigen::Isometry3d Pose(double t) const;
   Kinematics Evaluate(double t) const;
   // Distance driven by time t.
-  double Distance(double t) const { return DistanceT(t); }
+  double Distance(double t) const;
   const TrajectoryParams& params() const { return params_; }
   double path_length() const { return path_.length(); }
 
