@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
+#include <tuple>
 
 #include "io/io_error.h"
 
@@ -105,29 +107,53 @@ bool ReadRecordHeader(std::ifstream& in, std::uint64_t file_size, const std::str
 
 std::vector<std::uint8_t> Decompress(const std::string& compression, std::uint32_t size,
                                      std::vector<std::uint8_t>& data, const std::string& where) {
+  if (size > kMaxChunkSize) {
+    throw IoError(IoErrorCode::kCorrupt,
+                  where + ": chunk of " + std::to_string(size) + " bytes, more than a bag has");
+  }
   if (compression == "none") {
     if (data.size() != size) throw IoError(IoErrorCode::kCorrupt, where + ": chunk size mismatch");
     return std::move(data);
   }
-  std::vector<std::uint8_t> out(size);
-  unsigned int out_size = size;
-  bool ok = false;
-  if (compression == "bz2") {
-    ok = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &out_size,
-                                    reinterpret_cast<char*>(data.data()),
-                                    static_cast<unsigned int>(data.size()), 0, 0) == BZ_OK;
-  } else if (compression == "lz4") {
-    ok = roslz4_buffToBuffDecompress(reinterpret_cast<char*>(data.data()),
-                                     static_cast<unsigned int>(data.size()),
-                                     reinterpret_cast<char*>(out.data()), &out_size) == ROSLZ4_OK;
-  } else {
+  if (compression != "bz2" && compression != "lz4") {
     throw IoError(IoErrorCode::kCorrupt,
                   where + ": unknown chunk compression '" + compression + "'");
   }
+  // Not zero-filled: a corrupt chunk that announces a large size and fails early costs no
+  // memory beyond what it really decompressed.
+  const std::unique_ptr<char[]> out(new char[std::max<std::uint32_t>(size, 1)]);
+  unsigned int out_size = size;
+  char* in = reinterpret_cast<char*>(data.data());
+  const auto in_size = static_cast<unsigned int>(data.size());
+  const bool ok = compression == "bz2"
+                      ? BZ2_bzBuffToBuffDecompress(out.get(), &out_size, in, in_size, 0, 0) == BZ_OK
+                      : roslz4_buffToBuffDecompress(in, in_size, out.get(), &out_size) == ROSLZ4_OK;
   if (!ok || out_size != size) {
     throw IoError(IoErrorCode::kCorrupt, where + ": " + compression + " chunk does not decompress");
   }
-  return out;
+  return std::vector<std::uint8_t>(out.get(), out.get() + size);
+}
+
+// A connection record: `header` holds conn and topic, `data` the type, md5sum and definition.
+BagConnection ParseConnection(const Fields& header, const std::vector<std::uint8_t>& data,
+                              const std::string& where) {
+  Fields conn;
+  if (!ParseFields(data.data(), static_cast<std::uint32_t>(data.size()), &conn)) {
+    throw IoError(IoErrorCode::kCorrupt, where + ": connection record does not parse");
+  }
+  BagConnection c;
+  c.id = FieldAs<std::uint32_t>(header, "conn", where);
+  c.topic = header.count("topic") ? header.at("topic") : conn["topic"];
+  c.type = conn["type"];
+  c.md5sum = conn["md5sum"];
+  c.definition = conn["message_definition"];
+  return c;
+}
+
+std::vector<std::uint8_t> ReadData(std::ifstream& in, std::uint32_t len) {
+  std::vector<std::uint8_t> data(len);
+  in.read(reinterpret_cast<char*>(data.data()), len);
+  return data;
 }
 
 }  // namespace
@@ -149,31 +175,125 @@ void CheckBagMagic(const std::string& path) {
   }
 }
 
-BagLayout InspectBagLayout(const std::string& path) {
-  BagLayout layout;
-  std::ifstream in(path, std::ios::binary);
-  layout.file_size = FileSize(in);
-  in.seekg(kMagicSize);
-  try {
-    Fields f;
-    std::uint32_t data_len = 0;
-    std::uint32_t chunk_infos = 0;
-    while (ReadRecordHeader(in, layout.file_size, path, &f, &data_len)) {
-      const std::string where = At(path, static_cast<std::uint64_t>(in.tellg()));
-      if (Op(f, where) == kOpChunkInfo) ++chunk_infos;
-      if (Op(f, where) == kOpBagHeader) {
-        layout.index_pos = FieldAs<std::uint64_t>(f, "index_pos", where);
-        layout.chunk_count = FieldAs<std::uint32_t>(f, "chunk_count", where);
+BagIndexReader::BagIndexReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+  CheckBagMagic(path);
+  file_size_ = FileSize(in_);
+  in_.seekg(kMagicSize);
+  Fields f;
+  std::uint32_t data_len = 0;
+  std::uint64_t index_pos = 0;
+  std::uint32_t chunk_count = 0, chunk_infos = 0;
+  bool index_pos_is_a_record = false;
+  for (;;) {
+    const auto offset = static_cast<std::uint64_t>(in_.tellg());
+    if (!ReadRecordHeader(in_, file_size_, path_, &f, &data_len)) break;
+    const std::string where = At(path_, offset);
+    const auto data_pos = static_cast<std::uint64_t>(in_.tellg());
+    index_pos_is_a_record = index_pos_is_a_record || offset == index_pos;
+    switch (Op(f, where)) {
+      case kOpBagHeader:
+        index_pos = FieldAs<std::uint64_t>(f, "index_pos", where);
+        chunk_count = FieldAs<std::uint32_t>(f, "chunk_count", where);
+        in_.seekg(data_len, std::ios::cur);
+        break;
+      case kOpChunk:
+        chunks_.push_back(Chunk{offset, data_pos, data_len,
+                                FieldAs<std::uint32_t>(f, "size", where), f["compression"]});
+        if (chunks_.back().size > kMaxChunkSize) {
+          throw IoError(IoErrorCode::kCorrupt, where + ": chunk larger than a bag has");
+        }
+        in_.seekg(data_len, std::ios::cur);
+        break;
+      case kOpIndex: {
+        const auto count = FieldAs<std::uint32_t>(f, "count", where);
+        if (chunks_.empty() || FieldAs<std::uint32_t>(f, "ver", where) != 1 ||
+            data_len != 12ull * count) {
+          throw IoError(IoErrorCode::kCorrupt, where + ": index record does not fit its chunk");
+        }
+        const auto conn = FieldAs<std::uint32_t>(f, "conn", where);
+        const std::vector<std::uint8_t> data = ReadData(in_, data_len);
+        const auto chunk = static_cast<std::uint32_t>(chunks_.size() - 1);
+        for (std::uint32_t i = 0; i < count; ++i) {
+          const std::uint64_t t = Le<std::uint64_t>(data.data() + 12 * i);
+          const auto entry_offset = Le<std::uint32_t>(data.data() + 12 * i + 8);
+          if (entry_offset >= chunks_.back().size) {
+            throw IoError(IoErrorCode::kCorrupt, where + ": index entry outside its chunk");
+          }
+          entries_.push_back(
+              {(t & 0xffffffffu) * 1000000000ull + (t >> 32), chunk, entry_offset, conn});
+        }
+        break;
       }
-      in.seekg(data_len, std::ios::cur);
+      case kOpConnection: {
+        BagConnection c = ParseConnection(f, ReadData(in_, data_len), where);
+        connections_.emplace(c.id, std::move(c));
+        break;
+      }
+      case kOpChunkInfo:
+        ++chunk_infos;
+        in_.seekg(data_len, std::ios::cur);
+        break;
+      default:
+        throw IoError(IoErrorCode::kCorrupt, where + ": unexpected record op");
     }
-    layout.complete = layout.index_pos != 0 && layout.index_pos < layout.file_size &&
-                      chunk_infos == layout.chunk_count;
-    if (!layout.complete) layout.problem = "the bag has no index";
-  } catch (const IoError& e) {
-    layout.problem = e.what();
   }
-  return layout;
+  if (index_pos == 0 || !index_pos_is_a_record || chunk_infos != chunk_count ||
+      chunks_.size() != chunk_count) {
+    throw IoError(IoErrorCode::kCorrupt, "bag '" + path_ + "' has no complete index");
+  }
+  for (const IndexEntry& e : entries_) {
+    if (!connections_.count(e.conn)) {
+      throw IoError(IoErrorCode::kCorrupt, "bag '" + path_ + "': index of connection " +
+                                               std::to_string(e.conn) +
+                                               ", which the bag does not have");
+    }
+  }
+  std::sort(entries_.begin(), entries_.end(), [](const IndexEntry& a, const IndexEntry& b) {
+    return std::tie(a.time_ns, a.chunk, a.offset) < std::tie(b.time_ns, b.chunk, b.offset);
+  });
+  begin_ns_ = entries_.empty() ? 0 : entries_.front().time_ns;
+}
+
+void BagIndexReader::LoadChunk(std::uint32_t chunk) {
+  if (has_loaded_ && loaded_ == chunk) return;
+  has_loaded_ = false;
+  const Chunk& c = chunks_[chunk];
+  in_.clear();
+  in_.seekg(static_cast<std::streamoff>(c.data_pos));
+  std::vector<std::uint8_t> data = ReadData(in_, c.data_len);
+  if (!in_) throw IoError(IoErrorCode::kTruncated, At(path_, c.offset) + ": chunk cannot be read");
+  chunk_data_ = Decompress(c.compression, c.size, data, At(path_, c.offset));
+  loaded_ = chunk;
+  has_loaded_ = true;
+}
+
+bool BagIndexReader::Next(RawBagMessage* msg) {
+  if (next_ == selection_.size()) return false;
+  const IndexEntry& e = selection_[next_];
+  LoadChunk(e.chunk);
+  const std::string where = At(path_, chunks_[e.chunk].offset) + " (index entry at chunk offset " +
+                            std::to_string(e.offset) + ")";
+  // The record the entry points to: a whole message record of its connection, in the chunk.
+  const std::vector<std::uint8_t>& buf = chunk_data_;
+  const size_t pos = e.offset;
+  Fields f;
+  const std::uint32_t header_len =
+      buf.size() - pos >= 4 ? Le<std::uint32_t>(buf.data() + pos) : 0xffffffffu;
+  if (buf.size() - pos < 8 || header_len > buf.size() - pos - 8 ||
+      !ParseFields(buf.data() + pos + 4, header_len, &f) || f.count("op") == 0 ||
+      Op(f, where) != kOpMessage || FieldAs<std::uint32_t>(f, "conn", where) != e.conn) {
+    throw IoError(IoErrorCode::kCorrupt, where + ": not a message record of its connection");
+  }
+  const size_t data_pos = pos + 8 + header_len;
+  const std::uint32_t data_len = Le<std::uint32_t>(buf.data() + data_pos - 4);
+  if (data_len > buf.size() - data_pos) {
+    throw IoError(IoErrorCode::kCorrupt, where + ": message record overruns the chunk");
+  }
+  msg->connection = &connections_.at(e.conn);
+  msg->time_ns = e.time_ns;
+  msg->data.assign(buf.begin() + data_pos, buf.begin() + data_pos + data_len);
+  ++next_;
+  return true;
 }
 
 BagRecordScanner::BagRecordScanner(const std::string& path)
@@ -219,9 +339,11 @@ bool BagRecordScanner::ReadTopLevelRecord() {
     case kOpChunk:
       ParseChunk(f["compression"], FieldAs<std::uint32_t>(f, "size", where), data, offset);
       break;
-    case kOpConnection:
-      AddConnection(f, data, offset);
+    case kOpConnection: {
+      BagConnection c = ParseConnection(f, data, where);
+      connections_.emplace(c.id, std::move(c));  // std::map nodes are stable for the pointers
       break;
+    }
     case kOpChunkInfo:
       ++chunk_infos_;
       break;
@@ -257,7 +379,8 @@ void BagRecordScanner::ParseChunk(const std::string& compression, std::uint32_t 
                                            buf.begin() + data_pos + data_len);
     const std::uint8_t op = Op(f, where);
     if (op == kOpConnection) {
-      AddConnection(f, record, offset);
+      BagConnection c = ParseConnection(f, record, where);
+      connections_.emplace(c.id, std::move(c));
     } else if (op == kOpMessage) {
       const auto conn = connections_.find(FieldAs<std::uint32_t>(f, "conn", where));
       if (conn == connections_.end()) {
@@ -273,22 +396,6 @@ void BagRecordScanner::ParseChunk(const std::string& compression, std::uint32_t 
       messages.begin(), messages.end(),
       [](const RawBagMessage& a, const RawBagMessage& b) { return a.time_ns < b.time_ns; });
   for (RawBagMessage& m : messages) pending_.push_back(std::move(m));
-}
-
-void BagRecordScanner::AddConnection(const Fields& header, const std::vector<std::uint8_t>& data,
-                                     std::uint64_t offset) {
-  const std::string where = At(path_, offset);
-  Fields conn;
-  if (!ParseFields(data.data(), static_cast<std::uint32_t>(data.size()), &conn)) {
-    throw IoError(IoErrorCode::kCorrupt, where + ": connection record does not parse");
-  }
-  BagConnection c;
-  c.id = FieldAs<std::uint32_t>(header, "conn", where);
-  c.topic = header.count("topic") ? header.at("topic") : conn["topic"];
-  c.type = conn["type"];
-  c.md5sum = conn["md5sum"];
-  c.definition = conn["message_definition"];
-  connections_.emplace(c.id, std::move(c));  // std::map nodes are stable for the pointers
 }
 
 }  // namespace ealio::io

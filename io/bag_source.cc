@@ -4,10 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include <ros/serialization.h>
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
-
 #include "io/io_error.h"
 
 namespace ealio::io {
@@ -25,64 +21,31 @@ class IndexedSource : public BagSource {
  public:
   IndexedSource(const std::string& path, const std::vector<std::string>& topics,
                 const SourceWindow& window)
-      : path_(path) {
-    try {
-      bag_.open(path, rosbag::bagmode::Read);
-      rosbag::View all(bag_);
-      for (const rosbag::ConnectionInfo* c : all.getConnections()) {
-        if (connections_.count(c->id)) continue;
-        connections_[c->id] = BagConnection{c->id, c->topic, c->datatype, c->md5sum, c->msg_def};
-      }
-      ros::Time begin = all.size() ? all.getBeginTime() : ros::TIME_MIN;
-      ros::Time start, end = ros::TIME_MAX;
-      start.fromNSec(std::max<std::uint64_t>(begin.toNSec() + ToNs(window.start), 1));
-      if (window.duration > 0) end.fromNSec(start.toNSec() + ToNs(window.duration));
-      const std::vector<std::string> wanted = topics;
-      view_ = std::make_unique<rosbag::View>(
-          bag_, [wanted](const rosbag::ConnectionInfo* c) { return Selected(wanted, c->topic); },
-          start, end);
-      it_ = view_->begin();
-    } catch (const std::exception& e) {
-      throw IoError(IoErrorCode::kCorrupt, "bag '" + path + "' cannot be read: " + e.what());
-    }
+      : reader_(path) {
+    const std::uint64_t start = std::max<std::uint64_t>(reader_.begin_ns() + ToNs(window.start), 1);
+    const std::uint64_t end = window.duration > 0 ? start + ToNs(window.duration)
+                                                  : std::numeric_limits<std::uint64_t>::max();
+    reader_.Select([&](const BagConnection& c) { return Selected(topics, c.topic); }, start, end);
   }
 
   bool Next(SourceMessage* msg) override {
-    try {
-      if (it_ == view_->end()) return false;
-      const rosbag::MessageInstance& m = *it_;
-      const auto conn = std::find_if(connections_.begin(), connections_.end(), [&](const auto& c) {
-        return c.second.topic == m.getTopic() && c.second.md5sum == m.getMD5Sum();
-      });
-      msg->connection = &conn->second;
-      msg->time_ns = m.getTime().toNSec();
-      msg->data.resize(m.size());
-      ros::serialization::OStream s(msg->data.data(), static_cast<std::uint32_t>(msg->data.size()));
-      m.write(s);
-      ++it_;
-      ++count_;
-      return true;
-    } catch (const std::exception& e) {
-      throw IoError(IoErrorCode::kCorrupt, "bag '" + path_ + "': message " +
-                                               std::to_string(count_) +
-                                               " of the selection cannot be read: " + e.what());
-    }
+    RawBagMessage raw;
+    if (!reader_.Next(&raw)) return false;
+    msg->connection = raw.connection;
+    msg->time_ns = raw.time_ns;
+    msg->data = std::move(raw.data);
+    return true;
   }
 
   std::vector<BagConnection> Connections() const override {
     std::vector<BagConnection> out;
-    for (const auto& c : connections_) out.push_back(c.second);
+    for (const auto& c : reader_.connections()) out.push_back(c.second);
     return out;
   }
   bool indexed() const override { return true; }
 
  private:
-  std::string path_;
-  rosbag::Bag bag_;
-  std::map<std::uint32_t, BagConnection> connections_;
-  std::unique_ptr<rosbag::View> view_;
-  rosbag::View::iterator it_;
-  std::uint64_t count_ = 0;
+  BagIndexReader reader_;
 };
 
 class ScanningSource : public BagSource {
@@ -130,8 +93,11 @@ std::unique_ptr<BagSource> OpenBagSource(const std::string& path,
                                          const std::vector<std::string>& topics,
                                          const SourceWindow& window) {
   CheckBagMagic(path);
-  if (InspectBagLayout(path).complete) {
+  try {
     return std::make_unique<IndexedSource>(path, topics, window);
+  } catch (const IoError&) {
+    // No complete, consistent index (the writer was killed, the file is cut or damaged):
+    // the scanner reads what the chunks hold, in file order, and reports the damage there.
   }
   return std::make_unique<ScanningSource>(path, topics, window);
 }

@@ -1,6 +1,7 @@
-// Where BagReader gets its serialized messages from: rosbag::View over an indexed bag (time
-// order, seeks only to the chunks of the selected topics), or, for a bag without a usable
-// index (writer killed, file truncated), the sequential record scanner of bag_format.h.
+// Where BagReader gets its serialized messages from: the index of a closed bag (time order,
+// reads only the chunks of the selected topics), or, for a bag without a usable index (writer
+// killed, file truncated, index damaged), the sequential record scanner. Both are in
+// bag_format.h.
 #pragma once
 
 #include <cstdint>
@@ -33,8 +34,7 @@ class BagSource {
   virtual bool indexed() const = 0;
 };
 
-// Opens `path` (empty `topics`: all). Throws IoError kFileMissing/kNotABag/kBadVersion, or
-// kCorrupt if neither rosbag nor the scanner can start on it.
+// Opens `path` (empty `topics`: all). Throws IoError kFileMissing/kNotABag/kBadVersion.
 std::unique_ptr<BagSource> OpenBagSource(const std::string& path,
                                          const std::vector<std::string>& topics,
                                          const SourceWindow& window);
