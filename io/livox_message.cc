@@ -42,6 +42,14 @@ LidarScan DecodeLivoxCloud(const LivoxCloud& cloud, const std::string& what,
                   what + ": CustomMsg point_num " + std::to_string(cloud.point_num) +
                       " disagrees with its " + std::to_string(cloud.points.size()) + " points");
   }
+  // timebase + offset_time must not wrap around: a timebase this close to 2^64 ns (the year
+  // 2554) is a corrupt field, and wrapping would put points before the scan's start.
+  if (cloud.timebase >
+      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint32_t>::max()) {
+    throw IoError(
+        IoErrorCode::kBadMessage,
+        what + ": CustomMsg timebase " + std::to_string(cloud.timebase) + " ns is out of range");
+  }
   LidarScan scan;
   scan.time_begin = static_cast<double>(cloud.timebase) * 1e-9;
   scan.time_end = scan.time_begin;

@@ -35,7 +35,8 @@ LivoxCloud EncodeLivoxCloud(const LidarScan& scan, const std::string& frame_id);
 
 // Converts a CustomMsg to a scan: point time = (timebase + offset_time) * 1e-9, reflectivity
 // as intensity. Points with non-finite coordinates are dropped and counted in *dropped.
-// Throws IoError(kBadMessage) naming `what` if point_num disagrees with the points array.
+// Throws IoError(kBadMessage) naming `what` if point_num disagrees with the points array or
+// timebase + offset_time would overflow 64 bits.
 LidarScan DecodeLivoxCloud(const LivoxCloud& cloud, const std::string& what,
                            std::uint64_t* dropped);
 

@@ -12,8 +12,9 @@ namespace {
 
 // Where and how one field is read; offset < 0 means the field is absent.
 struct FieldReader {
-  int offset = -1;
+  std::int64_t offset = -1;  // a uint32 offset would not fit an int
   FieldType type = FieldType::kFloat32;
+  std::string name;
   bool present() const { return offset >= 0; }
 };
 
@@ -69,7 +70,7 @@ FieldReader MakeReader(const RawCloud& cloud, const CloudField& f, const std::st
                   what + ": field '" + f.name + "' at offset " + std::to_string(f.offset) +
                       " lies outside point_step " + std::to_string(cloud.point_step));
   }
-  return FieldReader{static_cast<int>(f.offset), f.type};
+  return FieldReader{static_cast<std::int64_t>(f.offset), f.type, f.name};
 }
 
 // The first of `names` present in the cloud, or an absent reader.
@@ -154,6 +155,19 @@ TimeSpec ResolveTime(const RawCloud& cloud, const CloudDecodeParams& params,
   }
 }
 
+// A ring/line number: LidarPoint keeps one byte, and no LiDAR has more than 256 lines, so a
+// value outside 0..255 (or NaN) is a broken field, not something to wrap around.
+std::uint8_t ReadLine(const std::uint8_t* point, const FieldReader& f, bool swap,
+                      const std::string& what) {
+  const double line = ReadValue(point, f, swap);
+  if (!(line >= 0.0 && line < 256.0)) {
+    throw IoError(IoErrorCode::kBadMessage, what + ": field '" + f.name + "' has value " +
+                                                std::to_string(line) +
+                                                ", not a line number 0..255");
+  }
+  return static_cast<std::uint8_t>(line);
+}
+
 FieldReader Required(const RawCloud& cloud, const char* name, const std::string& what) {
   const CloudField* f = FindField(cloud, name);
   if (!f) {
@@ -219,7 +233,9 @@ LidarScan DecodeCloud(const RawCloud& cloud, const CloudDecodeParams& params,
   local.time_field = ts.name;
   double t_min = std::numeric_limits<double>::infinity();
   double t_max = -t_min;
-  for (std::uint32_t row = 0; row < cloud.height; ++row) {
+  // A cloud of zero-width rows has no points, however many rows it claims.
+  const std::uint32_t rows = cloud.width == 0 ? 0 : cloud.height;
+  for (std::uint32_t row = 0; row < rows; ++row) {
     const std::uint8_t* base = cloud.data.data() + row * stride;
     for (std::uint32_t col = 0; col < cloud.width; ++col) {
       const std::uint8_t* pt = base + static_cast<std::uint64_t>(col) * cloud.point_step;
@@ -231,13 +247,17 @@ LidarScan DecodeCloud(const RawCloud& cloud, const CloudDecodeParams& params,
         ++local.points_dropped_nonfinite;
         continue;
       }
-      if (fi.present()) p.intensity = static_cast<float>(ReadValue(pt, fi, swap));
-      if (fr.present()) p.line = static_cast<std::uint8_t>(ReadValue(pt, fr, swap));
       p.time = cloud.stamp;
       if (ts.reader.present()) {
         const double t = ReadValue(pt, ts.reader, swap) * ts.scale;
         p.time = ts.absolute ? t : cloud.stamp + t;
       }
+      if (!std::isfinite(p.time)) {  // a NaN time is as unusable as a NaN coordinate
+        ++local.points_dropped_nonfinite;
+        continue;
+      }
+      if (fi.present()) p.intensity = static_cast<float>(ReadValue(pt, fi, swap));
+      if (fr.present()) p.line = ReadLine(pt, fr, swap, what);
       t_min = std::min(t_min, p.time);
       t_max = std::max(t_max, p.time);
       scan.points.push_back(p);

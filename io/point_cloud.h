@@ -66,15 +66,16 @@ struct CloudDecodeParams {
 };
 
 struct CloudDecodeStats {
-  std::uint64_t points_dropped_nonfinite = 0;  // NaN/inf coordinates (dropped, not an error)
+  std::uint64_t points_dropped_nonfinite = 0;  // NaN/inf coordinates or time (dropped)
   bool has_point_time = false;                 // false: treated as instantaneous at header.stamp
   std::string time_field;                      // the field the times were read from, empty if none
 };
 
 // Decodes x, y, z (required), intensity (or reflectivity), ring (or line) and per-point time.
-// Points with non-finite coordinates are dropped and counted. Throws IoError(kBadMessage)
+// Points with non-finite coordinates or time are dropped and counted. Throws IoError(kBadMessage)
 // naming `what` (e.g. "bag.bag topic /points message 12") for a missing x/y/z, an unknown
-// time-field type, fields outside point_step, or data shorter than the layout says.
+// time-field type, fields outside point_step, data shorter than the layout says, or a ring/line
+// value outside 0..255.
 LidarScan DecodeCloud(const RawCloud& cloud, const CloudDecodeParams& params,
                       const std::string& what, CloudDecodeStats* stats);
 
