@@ -1,5 +1,6 @@
 #include "lio/yaml_reader.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -16,16 +17,31 @@ std::vector<std::string> SplitKey(const std::string& key) {
   return parts;
 }
 
-// Every leaf key of a map (dotted), so unread ones can be reported.
-void CollectLeaves(const YAML::Node& node, const std::string& prefix,
-                   std::vector<std::string>* out) {
+// No configuration comes near these; YAML aliases can exceed them (a map that contains
+// itself, or maps of maps that repeat one another), which would never finish.
+constexpr int kMaxDepth = 16;
+constexpr size_t kMaxLeaves = 10000;
+
+// Every leaf key of a map (dotted), so unread ones can be reported. Throws ConfigError for a
+// key that is not a plain scalar, and past the limits above.
+void CollectLeaves(const YAML::Node& node, const std::string& prefix, const std::string& name,
+                   int depth, std::vector<std::string>* out) {
   if (!node.IsMap()) {
+    if (out->size() == kMaxLeaves) throw ConfigError(name + ": more keys than a configuration has");
     out->push_back(prefix);
     return;
   }
+  if (depth == kMaxDepth) {
+    throw ConfigError(name + ": key '" + prefix + "' is nested too deeply");
+  }
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    CollectLeaves(kv.second, prefix.empty() ? key : prefix + "." + key, out);
+    if (!kv.first.IsScalar()) {
+      throw ConfigError(name + ": " +
+                        (prefix.empty() ? "a top-level key" : "a key under '" + prefix + "'") +
+                        " is a list or a map, not a name");
+    }
+    const std::string key = kv.first.Scalar();
+    CollectLeaves(kv.second, prefix.empty() ? key : prefix + "." + key, name, depth + 1, out);
   }
 }
 
@@ -86,6 +102,10 @@ bool ReadScalar(const YAML::Node* node, T* value) {
     return false;
   }
 }
+// A number in a configuration is a quantity: .nan and .inf are never meant.
+bool ReadFinite(const YAML::Node* node, double* value) {
+  return ReadScalar(node, value) && std::isfinite(*value);
+}
 }  // namespace
 
 bool YamlReader::Read(const std::string& key, bool* value) {
@@ -108,7 +128,7 @@ bool YamlReader::Read(const std::string& key, double* value) {
   auto node = Find(key);
   if (!node) return false;
   used_.insert(key);
-  if (!ReadScalar(node.get(), value)) TypeError(key, "a number");
+  if (!ReadFinite(node.get(), value)) TypeError(key, "a finite number");
   return true;
 }
 
@@ -124,11 +144,11 @@ bool YamlReader::Read(const std::string& key, std::vector<double>* value) {
   auto node = Find(key);
   if (!node) return false;
   used_.insert(key);
-  if (!node->IsSequence()) TypeError(key, "a list of numbers");
+  if (!node->IsSequence()) TypeError(key, "a list of finite numbers");
   value->clear();
   for (const auto& item : *node) {
     double v = 0.0;
-    if (!ReadScalar(&item, &v)) TypeError(key, "a list of numbers");
+    if (!ReadFinite(&item, &v)) TypeError(key, "a list of finite numbers");
     value->push_back(v);
   }
   return true;
@@ -159,7 +179,7 @@ bool YamlReader::ReadChoice(const std::string& key, const std::vector<std::strin
 
 void YamlReader::CheckAllKeysUsed() const {
   std::vector<std::string> leaves;
-  if (root_->IsMap()) CollectLeaves(*root_, "", &leaves);
+  if (root_->IsMap()) CollectLeaves(*root_, "", name_, 0, &leaves);
   for (const std::string& leaf : leaves) {
     if (!used_.count(leaf)) throw ConfigError(name_ + ": unknown key '" + leaf + "'");
   }
