@@ -13,9 +13,24 @@ option(EALIO_BUILD_TESTS "Build the gtest suites" ON)
 option(EALIO_BUILD_APPS "Build the command-line tools" ON)
 option(EALIO_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 set(EALIO_SANITIZERS "" CACHE STRING "Sanitizers to build with, e.g. address;undefined")
+option(EALIO_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 
-if(EALIO_SANITIZERS)
-  list(JOIN EALIO_SANITIZERS "," _ealio_san)
+set(_ealio_sanitizers ${EALIO_SANITIZERS})
+if(EALIO_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "EALIO_BUILD_FUZZERS needs clang for libFuzzer, not "
+      "${CMAKE_CXX_COMPILER_ID}; configure with -DCMAKE_CXX_COMPILER=clang++ (scripts/fuzz.sh does)")
+  endif()
+  # Everything is built with the fuzzer's coverage instrumentation, and ASan + UBSan unless
+  # EALIO_SANITIZERS says otherwise; only the fuzz executables link libFuzzer itself.
+  if(NOT _ealio_sanitizers)
+    set(_ealio_sanitizers address undefined)
+  endif()
+  list(PREPEND _ealio_sanitizers fuzzer-no-link)
+endif()
+
+if(_ealio_sanitizers)
+  list(JOIN _ealio_sanitizers "," _ealio_san)
   add_compile_options(-fsanitize=${_ealio_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${_ealio_san})
   # Eigen stops trusting malloc's alignment under AddressSanitizer and then frees with its own
@@ -51,6 +66,10 @@ endif()
 if(EALIO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
+endif()
+if(EALIO_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
 
 # The package config, so that find_package(ealio) + ealio::ealio works from another project.

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs, from Debian 12's packages, exactly what ealio's build, tests and demo need.
 # Idempotent: does nothing when everything is already installed.
+#   scripts/install_deps.sh         the build, tests and demo
+#   scripts/install_deps.sh --fuzz  also clang with libFuzzer and the symbolizer (scripts/fuzz.sh)
 set -euo pipefail
 
 PACKAGES=(
@@ -11,6 +13,13 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-rosbag python3-matplotlib python3-numpy python3-yaml
 )
+# libclang_rt.fuzzer is in libclang-rt-14-dev, which clang only recommends.
+FUZZ_PACKAGES=(clang libclang-rt-14-dev llvm-14)
+case "${1:-}" in
+  "") ;;
+  --fuzz) PACKAGES+=("${FUZZ_PACKAGES[@]}") ;;
+  *) echo "usage: $0 [--fuzz]" >&2; exit 2 ;;
+esac
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do

@@ -1,0 +1,3 @@
+extrinsics:
+  imu_lidar:
+    rotation: [.nan, 0, 0, 1]

@@ -1,0 +1,106 @@
+# ealio configuration: a Velodyne VLP-16 (sensor_msgs/PointCloud2 on /velodyne_points with
+# per-point `time`) and an external IMU in m/s^2 on /imu/data. Set extrinsics.imu_lidar to
+# your calibration. No ground truth.
+# Every key is optional; a missing key keeps the default shown. An unknown key is an error.
+name: velodyne
+
+input:
+  lidar_topic: /velodyne_points  # the LiDAR topic
+  lidar_format: pointcloud2      # livox (livox_ros_driver/CustomMsg) | pointcloud2
+  point_time: velodyne           # PointCloud2 only: auto | velodyne | ouster | hesai | livox | none
+  imu_topic: /imu/data           # the IMU the extrinsic below refers to
+  imu_acc_unit: m/s2             # g (BMI088 in the Avia) | m/s2
+  gt_topic: ""                   # geometry_msgs/PoseStamped ground truth, for evaluation only
+  start: 0.0                     # s after the bag's first message
+  duration: 0.0                  # s to process; 0 = to the end
+
+extrinsics:
+  imu_lidar:                     # T_imu_lidar: the LiDAR's pose in the IMU frame
+    translation: [0.0, 0.0, 0.0]
+    rotation: [0.0, 0.0, 0.0, 1.0]   # quaternion x y z w
+  imu_gt:                        # T_imu_gt: the ground-truth frame in the IMU frame
+    translation: [0.0, 0.0, 0.0]
+    rotation: [0.0, 0.0, 0.0, 1.0]
+
+imu:                             # continuous-time noise densities (Xsens MTi-680G)
+  acc_noise: 5.3e-4              # m/s^2/sqrt(Hz)
+  gyro_noise: 1.2e-4             # rad/s/sqrt(Hz)
+  acc_bias_walk: 3.0e-5          # m/s^3/sqrt(Hz)
+  gyro_bias_walk: 4.0e-6         # rad/s^2/sqrt(Hz)
+  gravity: 9.80665               # m/s^2
+  max_gap: 0.02                  # s; a larger gap between IMU samples is reported
+
+init:                            # static initialisation
+  duration: 1.0                  # s of still data averaged for gravity and gyro bias
+  max_acc_std: 0.2               # m/s^2; more means the platform moves
+  max_gyro_std: 0.05             # rad/s
+  gravity_tolerance: 0.5         # m/s^2; a larger mismatch is a unit error
+
+preprocess:
+  min_range: 1.0                 # m; the blind zone
+  max_range: 150.0               # m
+  voxel_size: 0.5                # m; downsampling grid
+  min_neighbors: 6               # VSCE: centroids in the 3x3x3 block for a covariance
+
+normals:                         # multi-radius normals for the angle residual
+  radii: [0.5, 1.0]              # m
+  min_neighbors: 6
+  max_angle_deg: 10.0            # the radii's normals must agree within this
+  min_planarity: 0.9
+
+map:
+  voxel_size: 0.5                # m
+  capacity: 200000               # voxels held at most (LRU eviction beyond)
+  num_buckets: 4194304           # hash buckets; a collision replaces the old voxel
+  max_points_per_voxel: 20
+  min_points_for_covariance: 6
+
+correspondence:
+  gicp_rule: first_valid         # first_valid | nearest_mean
+  plane_k: 5                     # neighbours a plane is fitted to
+  plane_radius: 0.5              # m
+  plane_max_residual: 0.1        # m
+
+estimator:
+  mode: full                     # baseline | angle | full (the paper's ablation)
+  window_size: 1                 # states carried between scans
+  outer_iterations: 3            # association + solve rounds per scan
+  solver_iterations: 4           # Levenberg-Marquardt iterations per round
+  use_gicp: true
+  use_point_to_plane: true
+  gicp_epsilon: 1.0e-6           # m^2
+  gicp_weight: 1.0
+  point_to_plane_weight: 20.0    # 1/sigma
+  angle_type: paper              # paper (1 - u.d2, eq. 3) | cross (u x d2)
+  angle_weight: 20.0
+  gicp_loss: {type: none, scale: 1.0}            # none | huber | cauchy
+  point_to_plane_loss: {type: none, scale: 1.0}
+  angle_loss: {type: none, scale: 1.0}
+  max_point_to_plane_distance: 0.5   # m
+  max_gicp_distance: 1.0             # m
+  max_normal_angle_deg: 30.0         # scan vs map normal for an angle residual
+  min_correspondences: 50
+  init_position_sigma: 1.0e-3
+  init_attitude_sigma: 1.0e-2
+  init_yaw_sigma: 1.0e-3
+  init_velocity_sigma: 0.05
+  init_acc_bias_sigma: 0.1
+  init_gyro_bias_sigma: 5.0e-3
+
+degeneracy:                      # the paper's eqs. (10)-(15)
+  alpha: 0.5                     # rotation vs translation in s_struct
+  gamma: 0.7                     # s_struct vs s_angle in s_deg
+  epsilon: 1.0e-6
+  score_mapping: observability   # observability (default) | literal (eq. 11 as printed) | log
+  log_decades: 2.0
+  hessian_point_to_plane: true   # residuals whose J^T J forms H
+  hessian_angle: true
+  hessian_gicp: false
+  hessian_apply_loss: true
+
+map_update:                      # the degeneracy-guided voxel update (mode full)
+  tau_global: 0.62               # s_deg below this: the scan does not enter the map
+  beta: 0.8                      # q_v <- beta q_v + (1 - beta) s_deg
+  protect_confidence: 0.68
+  protect_margin: 0.05
+  max_consecutive_gated: 10      # then one scan is inserted anyway (0: never)

@@ -1,0 +1,194 @@
+"""Writes the seed corpus of the fuzz targets from a simulated bag.
+
+    build/apps/ealio_sim --scene demo --sensor avia+vlp16 --duration 3 --seed 3 --out /tmp/seed
+    /usr/bin/python3 fuzz/make_corpus.py /tmp/seed/sequence.bag fuzz/corpus
+
+Seeds are cut from real messages and kept small (a few dozen points a scan) so that the fuzzer
+spends its time mutating structure, not copying point arrays:
+  fuzz_bag_reader   short bags with the topics of config/sim_avia.yaml: uncompressed, bz2 and
+                    lz4 chunks, one cut short (no index: the sequential scanner), one with the
+                    IMU topic of the wrong type
+  fuzz_livox        serialized livox_ros_driver/CustomMsg
+  fuzz_pointcloud2  serialized sensor_msgs/PointCloud2 in the layouts of the common drivers
+                    (Velodyne, Ouster, Hesai, Livox), organized, big-endian, with NaN points
+  fuzz_config       config/*.yaml
+Files named regression_* are inputs that once crashed, hung or misled a target (see
+test/io/fuzz_regression_test.cc and test/lio/config_fuzz_regression_test.cc); they are kept.
+"""
+import glob
+import math
+import os
+import shutil
+import struct
+import sys
+
+import rosbag
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.dirname(HERE)
+POINTS = 48  # points kept per scan
+
+
+def read_string(b, pos):
+    n = struct.unpack_from("<I", b, pos)[0]
+    return b[pos + 4:pos + 4 + n], pos + 4 + n
+
+
+def header_end(b):
+    """Byte offset just past a std_msgs/Header (seq, stamp, frame_id)."""
+    return read_string(b, 12)[1]
+
+
+def cut_livox(b, keep):
+    """A CustomMsg with `keep` of its points, spread over the scan's time."""
+    pos = header_end(b)
+    head = b[:pos + 8]  # header, timebase
+    count = struct.unpack_from("<I", b, pos + 16)[0]
+    lidar_id = b[pos + 12:pos + 16]  # lidar_id + rsvd[3]
+    points = b[pos + 20:pos + 20 + 19 * count]
+    step = max(1, count // keep) if keep else 1
+    kept = [points[19 * i:19 * i + 19] for i in range(0, count, step)][:keep]
+    return head + struct.pack("<I", len(kept)) + lidar_id + struct.pack("<I", len(kept)) + \
+        b"".join(kept)
+
+
+def velodyne_points(b, keep):
+    """(stamp_sec, stamp_nsec, [(x, y, z, intensity, ring, time)]) of a Velodyne-layout cloud."""
+    sec, nsec = struct.unpack_from("<II", b, 4)
+    pos = header_end(b)
+    height, width = struct.unpack_from("<II", b, pos)
+    pos += 8
+    nfields = struct.unpack_from("<I", b, pos)[0]
+    pos += 4
+    for _ in range(nfields):
+        pos = read_string(b, pos)[1] + 9
+    point_step = struct.unpack_from("<I", b, pos + 1)[0]
+    data = read_string(b, pos + 9)[0]
+    n = height * width
+    step = max(1, n // keep)
+    out = []
+    for i in range(0, n, step)[:keep]:
+        out.append(struct.unpack_from("<ffffHf", data, i * point_step))
+    return sec, nsec, out
+
+
+def cloud(sec, nsec, fields, rows, height=1, big_endian=False, pad=0):
+    """Serializes a PointCloud2: fields = [(name, datatype, struct code)], rows = tuples."""
+    fmt = {1: "b", 2: "B", 3: "h", 4: "H", 5: "i", 6: "I", 7: "f", 8: "d"}
+    order = ">" if big_endian else "<"
+    offset, desc = 0, b""
+    for name, datatype in fields:
+        desc += struct.pack("<I", len(name)) + name.encode() + \
+            struct.pack("<IBI", offset, datatype, 1)
+        offset += struct.calcsize(fmt[datatype])
+    point_step = offset + pad
+    packed = [struct.pack(order + "".join(fmt[d] for _, d in fields), *r) + b"\0" * pad
+              for r in rows]
+    width = len(rows) // height
+    frame = b"lidar"
+    msg = struct.pack("<III", 0, sec, nsec) + struct.pack("<I", len(frame)) + frame
+    msg += struct.pack("<II", height, width) + struct.pack("<I", len(fields)) + desc
+    data = b"".join(packed)
+    msg += struct.pack("<BII", big_endian, point_step, point_step * width)
+    msg += struct.pack("<I", len(data)) + data + b"\x01"
+    return msg
+
+
+def write(path, data):
+    with open(path, "wb") as f:
+        f.write(data)
+
+
+def pointcloud2_seeds(bag, out):
+    raw = next(bag.read_messages(topics=["/velodyne_points"], raw=True)).message[1]
+    sec, nsec, pts = velodyne_points(raw, POINTS)
+    F32, F64, U8, U16, U32 = 7, 8, 2, 4, 6
+    velodyne = [("x", F32), ("y", F32), ("z", F32), ("intensity", F32), ("ring", U16),
+                ("time", F32)]
+    write(out + "/velodyne", cloud(sec, nsec, velodyne, pts))
+    write(out + "/velodyne_bigendian", cloud(sec, nsec, velodyne, pts, big_endian=True))
+    nan = [(math.nan,) + p[1:] if i % 5 == 0 else p for i, p in enumerate(pts)]
+    write(out + "/velodyne_nan", cloud(sec, nsec, velodyne, nan))
+    ouster = [("x", F32), ("y", F32), ("z", F32), ("intensity", F32), ("t", U32),
+              ("reflectivity", U16), ("ring", U8)]
+    write(out + "/ouster_organized",
+          cloud(sec, nsec, ouster,
+                [(x, y, z, i, int(t * 1e9), int(i), r) for x, y, z, i, r, t in pts],
+                height=2, pad=5))
+    hesai = [("x", F32), ("y", F32), ("z", F32), ("intensity", F32), ("timestamp", F64),
+             ("ring", U16)]
+    stamp = sec + nsec * 1e-9
+    write(out + "/hesai",
+          cloud(sec, nsec, hesai, [(x, y, z, i, stamp + t, r) for x, y, z, i, r, t in pts]))
+    livox = [("x", F32), ("y", F32), ("z", F32), ("reflectivity", F32), ("tag", U8),
+             ("line", U8), ("offset_time", U32)]
+    write(out + "/livox",
+          cloud(sec, nsec, livox, [(x, y, z, i, 0, r % 6, int(t * 1e9)) for x, y, z, i, r, t
+                                   in pts]))
+    write(out + "/no_time", cloud(sec, nsec, velodyne[:4], [p[:4] for p in pts]))
+
+
+def livox_seeds(bag, out):
+    raw = next(bag.read_messages(topics=["/livox/lidar"], raw=True)).message[1]
+    write(out + "/scan", cut_livox(raw, POINTS))
+    write(out + "/scan_large", cut_livox(raw, 400))
+    write(out + "/empty", cut_livox(raw, 0))
+
+
+def small_bag(bag, path, compression, imu_as=None):
+    """The first IMU samples, scans and poses of `bag`, scans cut to POINTS points."""
+    counts = {"/livox/imu": 24, "/livox/lidar": 2, "/gt_poses": 3}
+    with rosbag.Bag(path, "w", compression=compression, chunk_threshold=4096) as b:
+        for topic, msg, t, conn in bag.read_messages(topics=list(counts), raw=True,
+                                                     return_connection_header=True):
+            if counts[topic] == 0:
+                continue
+            counts[topic] -= 1
+            datatype, data, md5, _, pytype = msg
+            if topic == "/livox/lidar":
+                data = cut_livox(data, POINTS)
+            header = {k: v for k, v in conn.items() if k in
+                      ("topic", "type", "md5sum", "message_definition")}
+            if topic == "/livox/imu" and imu_as is not None:
+                header["type"], header["md5sum"] = imu_as
+            b.write(topic, (datatype, data, md5, pytype), t, raw=True, connection_header=header)
+            if not any(counts.values()):
+                break
+
+
+def bag_seeds(bag, out):
+    small_bag(bag, out + "/none.bag", "none")
+    small_bag(bag, out + "/bz2.bag", "bz2")
+    small_bag(bag, out + "/lz4.bag", "lz4")
+    with open(out + "/none.bag", "rb") as f:
+        data = f.read()
+    write(out + "/truncated.bag", data[:len(data) * 2 // 3])
+    small_bag(bag, out + "/wrong_type.bag", "none",
+              imu_as=("geometry_msgs/PoseStamped", "d3812c3cbc69362b77dc0b19b345f8f5"))
+
+
+def fresh_dir(out):
+    """`out`, emptied of everything but the regression inputs."""
+    os.makedirs(out, exist_ok=True)
+    for name in os.listdir(out):
+        if not name.startswith("regression_"):
+            os.remove(os.path.join(out, name))
+
+
+def main(bag_path, out_root):
+    with rosbag.Bag(bag_path) as bag:
+        for name, make in (("fuzz_bag_reader", bag_seeds), ("fuzz_livox", livox_seeds),
+                           ("fuzz_pointcloud2", pointcloud2_seeds)):
+            out = os.path.join(out_root, name)
+            fresh_dir(out)
+            make(bag, out)
+    out = os.path.join(out_root, "fuzz_config")
+    fresh_dir(out)
+    for f in sorted(glob.glob(os.path.join(SOURCE, "config/*.yaml"))):
+        shutil.copy(f, out)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        sys.exit("usage: make_corpus.py SEQUENCE.bag OUT_DIR")
+    main(sys.argv[1], sys.argv[2])
