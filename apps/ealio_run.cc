@@ -2,12 +2,20 @@
 //
 //   ealio_run --bag B --config C --out DIR [--mode full] [--start S --duration D]
 //             [--frame imu|lidar|gt] [--write_bag]
+//
+// Exit codes: 0 completed, 1 a run error (bad bag, write failure), 2 bad arguments or config,
+// 128 + the signal's number when stopped by SIGINT (130, Ctrl-C) or SIGTERM (143). A signal
+// stops the run after the message in hand; the run folder is then finished (map.pcd, summary
+// "interrupted") like any other, and further signals during that are ignored.
+#include <signal.h>
+
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <gflags/gflags.h>
 
@@ -31,8 +39,26 @@ DEFINE_bool(progress, true, "show a progress line on stderr");
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop = true; }
+// The first signal received; 0 while running. Lock-free, so safe to set in the handler.
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+void OnSignal(int sig) {
+  int none = 0;
+  g_signal.compare_exchange_strong(none, sig);
+}
+
+const char* SignalName(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
+}
+
+void InstallSignalHandlers() {
+  struct sigaction action = {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;  // the handler stays installed: a second Ctrl-C is harmless
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
 
 struct Args {
   ealio::lio::Config config;
@@ -84,7 +110,7 @@ std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWrit
     Progress(e, writer->scans(), e.time - first_stamp, wall);
   });
   ealio::io::BagMessage msg;
-  while (!g_stop && reader.Next(&msg)) {
+  while (g_signal == 0 && reader.Next(&msg)) {
     if (first_stamp < 0.0) first_stamp = msg.stamp;
     if (msg.kind == ealio::io::BagMessageKind::kImu) {
       odometry->AddImu(msg.imu);
@@ -94,7 +120,7 @@ std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWrit
     for (const std::string& w : odometry->TakeWarnings()) std::cerr << "\nwarning: " << w << "\n";
   }
   if (FLAGS_progress) std::fprintf(stderr, "\n");
-  return g_stop ? "interrupted" : "completed";
+  return g_signal != 0 ? "interrupted" : "completed";
 }
 
 }  // namespace
@@ -102,8 +128,7 @@ std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWrit
 int main(int argc, char** argv) {
   gflags::SetUsageMessage("ealio_run --bag B --config C --out DIR [--mode full]");
   gflags::ParseCommandLineFlags(&argc, &argv, true);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  InstallSignalHandlers();
 
   Args args;
   try {
@@ -126,7 +151,7 @@ int main(int argc, char** argv) {
     if (FLAGS_write_bag)
       bag_out = std::make_unique<ealio::io::BagWriter>(FLAGS_out + "/odometry.bag");
     status = Run(args, writer.get(), bag_out.get(), odometry.get());
-    if (status == "interrupted") code = 130;
+    if (status == "interrupted") code = 128 + g_signal;
   } catch (const std::exception& e) {
     std::cerr << "\nealio_run: " << e.what() << "\n";
     status = std::string("error: ") + e.what();
@@ -135,7 +160,9 @@ int main(int argc, char** argv) {
   // Whatever happened, keep what the run has: the map and the summary.
   try {
     if (odometry && writer) writer->WriteMap(odometry->map());
-    if (writer) writer->WriteSummary(status);
+    std::vector<std::string> notes;
+    if (status == "interrupted") notes.push_back(std::string("stopped by ") + SignalName(g_signal));
+    if (writer) writer->WriteSummary(status, notes);
   } catch (const std::exception& e) {
     std::cerr << "ealio_run: could not finish the outputs: " << e.what() << "\n";
     code = code ? code : 1;

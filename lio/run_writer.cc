@@ -160,7 +160,10 @@ void RunWriter::WriteMap(const mapping::VoxelMap& map) {
       points.push_back({v.Point(i).cast<float>(), static_cast<float>(v.confidence)});
     }
   });
-  io::WritePcd(dir_ + "/map.pcd", points);
+  // Write then rename, like summary.json: a run killed while writing keeps no half map.
+  const std::string path = dir_ + "/map.pcd", tmp = path + ".tmp";
+  io::WritePcd(tmp, points);
+  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace ealio::lio

@@ -31,7 +31,7 @@ class RunWriter {
   void Add(const Estimate& estimate);
   // Rewrites summary.json with `status` ("running", "completed", "interrupted", "error: ...").
   void WriteSummary(const std::string& status, const std::vector<std::string>& notes = {});
-  // Writes map.pcd with the map's points.
+  // Writes map.pcd with the map's points (to a temporary file renamed into place).
   void WriteMap(const mapping::VoxelMap& map);
 
   int scans() const { return static_cast<int>(totals_.size()); }

@@ -22,30 +22,35 @@ struct SimSequence {
   std::vector<StampedPose> ground_truth;
 };
 
-// The demo scene, 7 s (2 s still, then moving), seed 11, generated once into the build tree
-// and shared by the test processes: each generates into its own folder and renames it into
-// place, so parallel processes never see half a sequence.
+// A simulated sequence generated once into <build>/test_data/<dir_name> and shared by the
+// test processes: each generates into its own folder and renames it into place, so parallel
+// processes never see half a sequence.
+inline SimSequence CachedSequence(const sim::SequenceSpec& spec, const std::string& dir_name) {
+  namespace fs = std::filesystem;
+  SimSequence s;
+  s.dir = std::string(EALIO_BINARY_DIR) + "/test_data/" + dir_name;
+  if (!fs::exists(s.dir + "/meta.yaml")) {
+    const std::string tmp = s.dir + ".tmp" + std::to_string(::getpid());
+    sim::GenerateSequence(spec, tmp, std::string(EALIO_SOURCE_DIR) + "/config");
+    std::error_code ec;
+    fs::rename(tmp, s.dir, ec);  // fails harmlessly if another process got there first
+    fs::remove_all(tmp, ec);
+  }
+  s.output.bag = s.dir + "/sequence.bag";
+  s.output.ground_truth = s.dir + "/ground_truth.tum";
+  s.ground_truth = io::ReadTum(s.output.ground_truth);
+  return s;
+}
+
+// The demo scene, 7 s (2 s still, then moving), seed 11.
 inline const SimSequence& ShortDemoSequence() {
   static const SimSequence seq = [] {
-    namespace fs = std::filesystem;
-    SimSequence s;
-    s.dir = std::string(EALIO_BINARY_DIR) + "/test_data/lio_short_demo";
     sim::SequenceSpec spec;
     spec.name = "lio_test";
     spec.scene = "demo";
     spec.duration = 7.0;
     spec.seed = 11;
-    if (!fs::exists(s.dir + "/meta.yaml")) {
-      const std::string tmp = s.dir + ".tmp" + std::to_string(::getpid());
-      sim::GenerateSequence(spec, tmp, std::string(EALIO_SOURCE_DIR) + "/config");
-      std::error_code ec;
-      fs::rename(tmp, s.dir, ec);  // fails harmlessly if another process got there first
-      fs::remove_all(tmp, ec);
-    }
-    s.output.bag = s.dir + "/sequence.bag";
-    s.output.ground_truth = s.dir + "/ground_truth.tum";
-    s.ground_truth = io::ReadTum(s.output.ground_truth);
-    return s;
+    return CachedSequence(spec, "lio_short_demo");
   }();
   return seq;
 }

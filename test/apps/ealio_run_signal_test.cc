@@ -1,0 +1,144 @@
+// ealio_run stopped by Ctrl-C (SIGINT) or SIGTERM in the middle of a run: it exits promptly
+// with 128 + the signal's number and leaves a complete, consistent run folder.
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "../lio/sim_fixture.h"
+#include "io/pcd.h"
+#include "io/trajectory.h"
+#include "test/common/run_command.h"
+
+namespace ealio {
+namespace {
+
+namespace fs = std::filesystem;
+using std::chrono::milliseconds;
+using testing::ChildProcess;
+
+// Long enough that the run is still going when the test signals it, even in a Release build.
+const lio::testing::SimSequence& LongSequence() {
+  static const lio::testing::SimSequence seq = [] {
+    sim::SequenceSpec spec;
+    spec.name = "signal_test";
+    spec.scene = "demo";
+    spec.duration = 20.0;
+    spec.seed = 5;
+    return lio::testing::CachedSequence(spec, "ealio_run_signal");
+  }();
+  return seq;
+}
+
+std::vector<std::string> ReadLines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// Every line of a file that is written a line at a time ends with its newline.
+bool EndsWithNewline(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  return !text.empty() && text.back() == '\n';
+}
+
+struct SignalCase {
+  const char* name;
+  int signal;
+  int exit_code;  // 128 + signal, the shell's convention
+  bool repeat;    // signal again and again while the run shuts down
+};
+
+std::string CaseName(const SignalCase& c) {
+  return std::string(c.name) + (c.repeat ? "Twice" : "");
+}
+
+class EalioRunSignal : public ::testing::TestWithParam<SignalCase> {};
+
+TEST_P(EalioRunSignal, StopsPromptlyAndKeepsAConsistentRunFolder) {
+  const SignalCase& c = GetParam();
+  const auto& seq = LongSequence();
+  const fs::path out =
+      fs::temp_directory_path() / ("ealio_run_signal_" + CaseName(c) + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string run_dir = (out / "run").string();
+  ChildProcess run({std::string(EALIO_BINARY_DIR) + "/apps/ealio_run", "--bag", seq.output.bag,
+                    "--config", std::string(EALIO_SOURCE_DIR) + "/config/sim_avia.yaml", "--out",
+                    run_dir, "--progress=false"},
+                   (out / "log.txt").string());
+  ASSERT_TRUE(run.started());
+
+  // Signal once the run is well under way: a few scans solved and written.
+  const std::string trajectory = run_dir + "/trajectory.tum";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (ReadLines(trajectory).size() < 10 && run.Running() &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  ASSERT_TRUE(run.Running()) << "the run ended before it could be signalled";
+  const auto signalled = std::chrono::steady_clock::now();
+  run.Signal(c.signal);
+  while (c.repeat && run.Running() &&
+         std::chrono::steady_clock::now() - signalled < milliseconds(10000)) {
+    std::this_thread::sleep_for(milliseconds(5));
+    run.Signal(c.signal);
+  }
+  ASSERT_TRUE(run.WaitFor(milliseconds(10000))) << "still running 10 s after the signal";
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+  const std::string log = (out / "log.txt").string();
+  std::ifstream log_in(log);
+  const std::string log_text((std::istreambuf_iterator<char>(log_in)), {});
+  EXPECT_LT(seconds, 1.0) << log_text;
+  EXPECT_EQ(run.exit_code(), c.exit_code) << log_text;
+
+  // trajectory.tum and scans.csv: whole lines, one per scan, the same scans.
+  const std::vector<StampedPose> poses = io::ReadTum(trajectory);
+  ASSERT_GE(poses.size(), 10u);
+  EXPECT_TRUE(EndsWithNewline(trajectory));
+  const std::vector<std::string> rows = ReadLines(run_dir + "/scans.csv");
+  ASSERT_EQ(rows.size(), poses.size() + 1);  // + the header
+  EXPECT_TRUE(EndsWithNewline(run_dir + "/scans.csv"));
+  const auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
+  for (size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_EQ(commas(rows[i]), commas(rows[0])) << "row " << i << ": " << rows[i];
+    EXPECT_NEAR(std::stod(rows[i]), poses[i - 1].time, 1e-4) << "row " << i;
+  }
+
+  // summary.json: valid JSON (Python's parser), interrupted, the same scan count.
+  const testing::CommandResult summary = testing::RunCommand(
+      "/usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); "
+      "print(s[\"status\"], s[\"scans\"], s[\"notes\"])' " +
+      run_dir + "/summary.json");
+  ASSERT_EQ(summary.exit_code, 0) << summary.output;
+  EXPECT_EQ(summary.output.rfind("interrupted " + std::to_string(poses.size()) + " ", 0), 0u)
+      << summary.output;
+  EXPECT_NE(summary.output.find(c.name), std::string::npos) << summary.output;
+  EXPECT_FALSE(fs::exists(run_dir + "/summary.json.tmp"));
+
+  // map.pcd: the map as it was when the run stopped, readable.
+  EXPECT_GT(io::ReadPcd(run_dir + "/map.pcd").size(), 1000u);
+  EXPECT_FALSE(fs::exists(run_dir + "/map.pcd.tmp"));
+  fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, EalioRunSignal,
+                         ::testing::Values(SignalCase{"SIGINT", SIGINT, 130, false},
+                                           SignalCase{"SIGTERM", SIGTERM, 143, false},
+                                           // Ctrl-C pressed again while the outputs are written.
+                                           SignalCase{"SIGINT", SIGINT, 130, true}),
+                         [](const ::testing::TestParamInfo<SignalCase>& info) {
+                           return CaseName(info.param);
+                         });
+
+}  // namespace
+}  // namespace ealio
