@@ -16,6 +16,8 @@ namespace {
 
 using testing::MakeImu;
 using testing::MakeScan;
+using testing::Outcome;
+using testing::ReadAll;
 using testing::ReadBytes;
 using testing::TempPath;
 using testing::WriteBytes;
@@ -33,27 +35,6 @@ std::string GoodBag(BagCompression compression = BagCompression::kNone) {
     if (i % 20 == 19) w.WriteLivox("/livox/lidar", MakeScan(kT0 + 0.005 * i, 3000), "livox");
   }
   return path;
-}
-
-struct Outcome {
-  int messages = 0;
-  bool threw = false;
-  IoErrorCode code = IoErrorCode::kCorrupt;
-  std::string what;
-};
-
-Outcome ReadAll(const std::string& path, BagReaderParams params = {}) {
-  Outcome out;
-  try {
-    BagReader reader(path, params);
-    BagMessage msg;
-    while (reader.Next(&msg)) ++out.messages;
-  } catch (const IoError& e) {
-    out.threw = true;
-    out.code = e.code();
-    out.what = e.what();
-  }
-  return out;
 }
 
 TEST(BagDamage, MissingFileNotABagAndBadVersion) {

@@ -19,6 +19,8 @@ namespace {
 
 using testing::MakeImu;
 using testing::MakeScan;
+using testing::Outcome;
+using testing::ReadAll;
 using testing::ReadBytes;
 using testing::TempPath;
 using testing::WriteBytes;
@@ -152,27 +154,6 @@ std::string SmallBag(BagCompression compression) {
     if (i % 10 == 9) w.WriteLivox("/livox/lidar", MakeScan(kT0 + 0.005 * i, 50), "livox");
   }
   return path;
-}
-
-struct Outcome {
-  int messages = 0;
-  bool threw = false;
-  IoErrorCode code = IoErrorCode::kCorrupt;
-  bool indexed = true;
-};
-
-Outcome ReadAll(const std::string& path) {
-  Outcome out;
-  try {
-    BagReader reader(path, BagReaderParams{});
-    BagMessage msg;
-    while (reader.Next(&msg)) ++out.messages;
-    out.indexed = reader.stats().indexed;
-  } catch (const IoError& e) {
-    out.threw = true;
-    out.code = e.code();
-  }
-  return out;
 }
 
 // fuzz_bag_reader: one bit in the top byte of an index entry's chunk offset made rosbag read

@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "core/types.h"
+#include "io/bag_reader.h"
+#include "io/io_error.h"
 
 namespace ealio::io::testing {
 
@@ -61,5 +63,31 @@ inline void WriteBytes(const std::string& path, const std::vector<char>& bytes) 
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
+
+// What reading a whole bag gave: the messages before the end or the error, and the error.
+struct Outcome {
+  int messages = 0;
+  bool threw = false;
+  IoErrorCode code = IoErrorCode::kCorrupt;
+  std::string what;
+  bool indexed = true;  // read through the bag's index (when it did not throw)
+};
+
+inline Outcome ReadAll(const std::string& path, const BagReaderParams& params) {
+  Outcome out;
+  try {
+    BagReader reader(path, params);
+    BagMessage msg;
+    while (reader.Next(&msg)) ++out.messages;
+    out.indexed = reader.stats().indexed;
+  } catch (const IoError& e) {
+    out.threw = true;
+    out.code = e.code();
+    out.what = e.what();
+  }
+  return out;
+}
+
+inline Outcome ReadAll(const std::string& path) { return ReadAll(path, BagReaderParams()); }
 
 }  // namespace ealio::io::testing
