@@ -22,13 +22,19 @@ extrinsics:
     translation: [0.058487, 0.008404, 0.168916]
     rotation: [0.00389173, 0.00080138, -0.01264084, 0.99991221]
 
+# The estimator's accelerometer noise is 25x the datasheet: it must also cover what the
+# model leaves out (the unknown initial bias, linearisation, undistortion); with the
+# datasheet value the IMU outweighs the LiDAR and the map drags along with a velocity
+# error (measured on the demo recordings, docs/results.md).
 imu:                             # continuous-time noise densities (Xsens MTi-680G)
-  acc_noise: 5.3e-4              # m/s^2/sqrt(Hz)
+  acc_noise: 0.0132              # m/s^2/sqrt(Hz): 25x datasheet (5.3e-4), see above
   gyro_noise: 1.2e-4             # rad/s/sqrt(Hz)
   acc_bias_walk: 3.0e-5          # m/s^3/sqrt(Hz)
   gyro_bias_walk: 4.0e-6         # rad/s^2/sqrt(Hz)
   gravity: 9.80665               # m/s^2
   max_gap: 0.02                  # s; a larger gap between IMU samples is reported
+  acc_range: 156.9               # m/s^2; a sample at the range is saturated (0: unknown)
+  gyro_range: 7.0                # rad/s; Xsens MTi-680G: 16 g, 400 deg/s
 
 init:                            # static initialisation
   duration: 1.0                  # s of still data averaged for gravity and gyro bias
@@ -104,3 +110,20 @@ map_update:                      # the degeneracy-guided voxel update (mode full
   protect_confidence: 0.68
   protect_margin: 0.05
   max_consecutive_gated: 10      # then one scan is inserted anyway (0: never)
+
+guard:                           # divergence guard: a state out of these bounds is not kept;
+                                 # the map is cleared and odometry restarts from the last
+                                 # trusted state (reported in scans.csv and summary.json)
+  enabled: true
+  max_speed: 30.0                # m/s
+  max_acc_bias: 1.0              # m/s^2
+  max_gyro_bias: 0.2             # rad/s
+  max_jump: 1.0                  # m the solve may move the pose off its IMU prediction
+  max_jump_deg: 10.0             # deg, the same for the attitude
+  max_solver_failures: 3         # consecutive
+  reset_imu_gap: 1.0             # s; a longer IMU gap restarts instead of being bridged
+  reset_velocity_sigma: 1.0      # m/s, the restarted state's velocity prior
+  max_lidar_lost_scans: 10       # consecutive scans without LiDAR matches in a built map
+  max_lidar_gap: 0.5             # s between scans; a longer one is reported
+  max_clock_offset: 1.0          # s; LiDAR and IMU stamps further apart are a clock mismatch
+  max_clock_mismatch_scans: 100  # consecutive scans without IMU at their time, then stop

@@ -66,6 +66,8 @@ void ReadImu(YamlReader& r, OdometryParams* p) {
   r.Read("imu.gyro_bias_walk", &p->imu.gyro_bias_walk);
   r.Read("imu.gravity", &p->imu.gravity);
   r.Read("imu.max_gap", &p->max_imu_gap);
+  r.Read("imu.acc_range", &p->imu_acc_range);
+  r.Read("imu.gyro_range", &p->imu_gyro_range);
   p->init.gravity = p->imu.gravity;
   r.Read("init.duration", &p->init.duration);
   r.Read("init.max_acc_std", &p->init.max_acc_std);
@@ -153,6 +155,22 @@ void ReadDegeneracy(YamlReader& r, OdometryParams* p) {
   r.Read("map_update.max_consecutive_gated", &p->max_consecutive_gated);
 }
 
+void ReadGuard(YamlReader& r, GuardParams* g) {
+  r.Read("guard.enabled", &g->enabled);
+  r.Read("guard.max_speed", &g->max_speed);
+  r.Read("guard.max_acc_bias", &g->max_acc_bias);
+  r.Read("guard.max_gyro_bias", &g->max_gyro_bias);
+  r.Read("guard.max_jump", &g->max_jump);
+  r.Read("guard.max_jump_deg", &g->max_jump_deg);
+  r.Read("guard.max_solver_failures", &g->max_solver_failures);
+  r.Read("guard.reset_imu_gap", &g->reset_imu_gap);
+  r.Read("guard.reset_velocity_sigma", &g->reset_velocity_sigma);
+  r.Read("guard.max_lidar_lost_scans", &g->max_lidar_lost_scans);
+  r.Read("guard.max_lidar_gap", &g->max_lidar_gap);
+  r.Read("guard.max_clock_offset", &g->max_clock_offset);
+  r.Read("guard.max_clock_mismatch_scans", &g->max_clock_mismatch_scans);
+}
+
 Config FromReader(YamlReader& r) {
   Config c;
   r.Read("name", &c.name);
@@ -163,6 +181,7 @@ Config FromReader(YamlReader& r) {
   ReadMapping(r, &c.odometry);
   ReadEstimator(r, &c.odometry);
   ReadDegeneracy(r, &c.odometry);
+  ReadGuard(r, &c.odometry.guard);
   r.CheckAllKeysUsed();
   ApplyMode(c.odometry.estimator.mode, &c.odometry);
   return c;

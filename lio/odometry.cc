@@ -35,6 +35,7 @@ Odometry::Odometry(const OdometryParams& params)
       initializer_(params.init),
       preparation_(params.preprocess, params.normals, params.T_imu_lidar),
       estimator_(params),
+      guard_(params.guard),
       policy_(params.map_update),
       map_(params.map) {}
 
@@ -65,12 +66,38 @@ void Odometry::AddImu(const ImuSample& sample) {
     return;
   }
   imu_.push_back(sample);
+  saturated_imu_ += Saturated(sample);
   if (!estimator_.initialized()) {
     std::optional<ImuInitResult> init = initializer_.Add(sample);
     if (!init) return;
     estimator_.Initialize(init->state);
+    init_bias_gyro_ = init->state.bias_gyro;
   }
   ProcessReady();
+}
+
+bool Odometry::Saturated(const ImuSample& s) const {
+  // Within 0.1% of the range: the sensor clips there, so the true value is at least that.
+  const double a = params_.imu_acc_range * 0.999, g = params_.imu_gyro_range * 0.999;
+  return (a > 0 && s.acc.cwiseAbs().maxCoeff() >= a) ||
+         (g > 0 && s.gyro.cwiseAbs().maxCoeff() >= g);
+}
+
+void Odometry::CountClockMismatch(double scan_time, double imu_time) {
+  if (clock_mismatch_scans_++ == 0) {
+    std::ostringstream ss;
+    ss << AtTime(scan_time) << "LiDAR stamp is " << scan_time - imu_time
+       << " s from the IMU's (limit " << params_.guard.max_clock_offset
+       << " s): the IMU stream stopped or the clocks disagree; scans dropped until they match";
+    Warn(ss.str());
+  }
+  if (clock_mismatch_scans_ >= params_.guard.max_clock_mismatch_scans) {
+    std::ostringstream ss;
+    ss << AtTime(scan_time) << clock_mismatch_scans_
+       << " consecutive LiDAR scans without IMU data at their time (offset " << scan_time - imu_time
+       << " s): the IMU stream stopped or the clocks disagree; check the recording";
+    throw OdometryError(ss.str());
+  }
 }
 
 void Odometry::AddScan(const LidarScan& scan) {
@@ -79,6 +106,11 @@ void Odometry::AddScan(const LidarScan& scan) {
     return;
   }
   last_scan_end_ = scan.time_end;
+  if (estimator_.initialized() && !imu_.empty() &&
+      scan.time_end - imu_.back().time > params_.guard.max_clock_offset) {
+    CountClockMismatch(scan.time_end, imu_.back().time);
+    return;
+  }
   scans_.push_back(scan);
   if (scans_.size() > kMaxWaitingScans) {
     Warn(AtTime(scans_.front().time_end) + "no IMU data covers this scan; scan dropped");
@@ -91,14 +123,120 @@ void Odometry::ProcessReady() {
   while (estimator_.initialized() && !scans_.empty()) {
     const LidarScan& scan = scans_.front();
     if (scan.time_end <= estimator_.Latest().time) {  // before initialisation: not used
+      if (estimator_.Latest().time - scan.time_end > params_.guard.max_clock_offset) {
+        CountClockMismatch(scan.time_end, estimator_.Latest().time);
+      }
       scans_.pop_front();
       continue;
     }
     if (imu_.empty() || imu_.back().time < scan.time_end) return;  // wait for the IMU
+    RestartAfterImuGap(scan);
+    if (scan.time_end <= estimator_.Latest().time) {
+      Warn(AtTime(scan.time_end) + "scan inside an IMU gap; dropped");
+      scans_.pop_front();
+      continue;
+    }
+    clock_mismatch_scans_ = 0;
     Estimate estimate = ProcessScan(scan);
     scans_.pop_front();
     Emit(std::move(estimate));
   }
+}
+
+void Odometry::ReportDataProblems(const LidarScan& scan, double previous_time,
+                                  std::vector<std::string>* warnings) {
+  std::ostringstream ss;
+  if (scan.time_end - previous_time > params_.guard.max_lidar_gap) {
+    ss << AtTime(scan.time_end) << "no LiDAR data for " << scan.time_end - previous_time
+       << " s; the IMU bridged the gap";
+    warnings->push_back(ss.str());
+    ss.str("");
+  }
+  if (saturated_imu_ > 0) {
+    ss << AtTime(scan.time_end) << saturated_imu_
+       << " IMU samples at the sensor's range (saturated): the motion is underestimated";
+    warnings->push_back(ss.str());
+    ss.str("");
+    saturated_imu_ = 0;
+  }
+  if (static_cast<int>(scan.points.size()) < params_.estimator.min_correspondences) {
+    ss << AtTime(scan.time_end) << "scan has " << scan.points.size()
+       << " points; too few to register";
+    warnings->push_back(ss.str());
+  }
+}
+
+void Odometry::RestartAfterImuGap(const LidarScan& scan) {
+  if (!params_.guard.enabled) return;
+  const NavState before = estimator_.Latest();
+  for (size_t i = 1; i < imu_.size() && imu_[i - 1].time < scan.time_end; ++i) {
+    const double gap = imu_[i].time - imu_[i - 1].time;
+    if (imu_[i].time <= before.time || gap <= params_.guard.reset_imu_gap) continue;
+    std::ostringstream ss;
+    ss << "IMU gap of " << gap << " s (restart limit " << params_.guard.reset_imu_gap << " s)";
+    Restart(AcrossGap(before, imu_[i].time), DivergenceReason::kImuGap, ss.str());
+    return;
+  }
+}
+
+NavState Odometry::AcrossGap(const NavState& before, double t_after) const {
+  // Integrating the interpolation of the gap's two samples would double-count whatever
+  // acceleration they caught; a platform keeps its heading and speed better than that.
+  NavState s = before;
+  s.time = t_after;
+  s.p_world_imu += before.v_world * (t_after - before.time);
+  return s;
+}
+
+NavState Odometry::FallbackState(const NavState& predicted, const NavState& previous) const {
+  if (!guard_.CheckBounds(predicted).diverged()) return predicted;
+  // The prediction itself is out of bounds (the velocity or a bias ran away before the
+  // solve could notice): restart at rest from the last trusted pose, biases as initialised.
+  NavState s = previous;
+  s.time = predicted.time;
+  s.v_world.setZero();
+  s.bias_acc.setZero();
+  s.bias_gyro = init_bias_gyro_;
+  return s;
+}
+
+void Odometry::GuardScan(const NavState& predicted, const NavState& previous, SolveReport* report,
+                         Estimate* e) {
+  const GuardVerdict verdict = guard_.Check(predicted, e->state, report->solver_ok);
+  if (verdict.diverged()) {
+    Restart(FallbackState(predicted, previous), verdict.reason, verdict.detail);
+  } else if (report->lidar_used) {
+    lidar_lost_scans_ = 0;
+    last_lidar_state_ = e->state;
+    return;
+  } else if (!map_.empty() && ++lidar_lost_scans_ >= params_.guard.max_lidar_lost_scans &&
+             last_lidar_state_ && params_.guard.enabled) {
+    // Back to where the LiDAR last agreed, carried on at its velocity; the attitude from
+    // the gyroscope, which does not drift like the position.
+    NavState s = AcrossGap(*last_lidar_state_, e->time);
+    s.q_world_imu = e->state.q_world_imu;
+    Restart(s, DivergenceReason::kLidarLost,
+            std::to_string(lidar_lost_scans_) + " scans without LiDAR correspondences");
+  } else {
+    return;
+  }
+  for (std::string& w : TakeWarnings()) e->warnings.push_back(std::move(w));
+  e->state = estimator_.Latest();
+  e->lidar_used = false;
+  report->lidar_used = false;  // the rejected solve says nothing about the geometry
+}
+
+void Odometry::Restart(const NavState& state, DivergenceReason reason, const std::string& detail) {
+  Warn(AtTime(state.time) + "divergence guard: " + detail +
+       "; map cleared, odometry restarted from the last trusted state");
+  map_.Clear();
+  estimator_.Restart(state, params_.guard.reset_velocity_sigma);
+  guard_.Reset();
+  bootstrap_scans_ = 0;
+  consecutive_gated_ = 0;
+  lidar_lost_scans_ = 0;
+  last_lidar_state_.reset();
+  pending_reset_ = reason;
 }
 
 void Odometry::Emit(Estimate estimate) {
@@ -141,6 +279,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
 
   auto t0 = Clock::now();
   const NavState latest = estimator_.Latest();
+  ReportDataProblems(scan, latest.time, &e.warnings);
   const ImuPropagation motion(latest, ImuCovering(latest.time, scan.time_end, &e.warnings),
                               scan.time_end, params_.imu);
   const std::vector<Eigen::Vector3d> points = UndistortScan(scan, motion, params_.T_imu_lidar);
@@ -158,7 +297,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
                          " non-finite points dropped");
   }
 
-  const SolveReport report =
+  SolveReport report =
       estimator_.AddScan(motion.preintegration(), motion.end(), prepared.body, map_);
   e.state = estimator_.Latest();
   e.lidar_used = report.lidar_used;
@@ -175,6 +314,9 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   if (!report.lidar_used && !map_.empty()) {
     e.warnings.push_back(AtTime(e.time) + "too few LiDAR correspondences; IMU prediction only");
   }
+  GuardScan(motion.end(), latest, &report, &e);
+  e.reset = pending_reset_;
+  pending_reset_ = DivergenceReason::kNone;
 
   t0 = Clock::now();
   if (report.lidar_used) {

@@ -11,12 +11,14 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "core/types.h"
 #include "degeneracy/map_update_policy.h"
 #include "degeneracy/scan_report.h"
+#include "lio/divergence_guard.h"
 #include "lio/imu_initializer.h"
 #include "lio/odometry_params.h"
 #include "lio/scan_preparation.h"
@@ -57,6 +59,15 @@ struct Estimate {
   std::size_t map_voxels = 0;
   StageTimings timings;
   std::vector<std::string> warnings;  // what went wrong with this scan's data, with times
+  // Set when the divergence guard rejected the solve (or an IMU gap could not be bridged):
+  // the state is the restart from the last trusted one and the map was cleared.
+  DivergenceReason reset = DivergenceReason::kNone;
+};
+
+// A condition the odometry cannot continue from (the message says which and when).
+class OdometryError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 class Odometry {
@@ -72,7 +83,9 @@ class Odometry {
   std::vector<Estimate> Poll();
 
   // Measurements in time order per sensor. Out-of-order or non-finite samples are dropped
-  // with a warning. Processing happens as soon as the IMU covers a scan.
+  // with a warning. Processing happens as soon as the IMU covers a scan. Throws
+  // OdometryError when the LiDAR and IMU clocks stay apart (guard.max_clock_offset) and
+  // std::runtime_error when the initial IMU data contradicts the configured units.
   void AddImu(const ImuSample& sample);
   void AddScan(const LidarScan& scan);
 
@@ -89,13 +102,38 @@ class Odometry {
   Estimate ProcessScan(const LidarScan& scan);
   std::vector<ImuSample> ImuCovering(double t0, double t1, std::vector<std::string>* warnings);
   void UpdateMap(const std::vector<Eigen::Vector3d>& points_body, Estimate* estimate);
+  // Gaps, saturation and sparse scans, as warnings with the scan's time.
+  void ReportDataProblems(const LidarScan& scan, double previous_time,
+                          std::vector<std::string>* warnings);
+  // Before a scan: restarts the window past an IMU gap too long to bridge.
+  void RestartAfterImuGap(const LidarScan& scan);
+  // The state after an IMU gap: constant velocity from the last trusted state.
+  NavState AcrossGap(const NavState& before, double t_after) const;
+  // After a rejected solve: the state to restart from, from the prediction if it is sane.
+  NavState FallbackState(const NavState& predicted, const NavState& previous) const;
+  // Restarts when the guard rejects the solve or the LiDAR has been lost for too long.
+  void GuardScan(const NavState& predicted, const NavState& previous, SolveReport* report,
+                 Estimate* e);
+  // Clears the map and restarts the window at `state`; the next scans rebuild the map.
+  void Restart(const NavState& state, DivergenceReason reason, const std::string& detail);
   void Emit(Estimate estimate);
   void Warn(std::string message);
+  bool Saturated(const ImuSample& sample) const;
+  // A scan that could not be matched to the IMU's clock; throws OdometryError after
+  // guard.max_clock_mismatch_scans in a row.
+  void CountClockMismatch(double scan_time, double imu_time);
 
   OdometryParams params_;
   ImuInitializer initializer_;
   ScanPreparation preparation_;
   SlidingWindowEstimator estimator_;
+  DivergenceGuard guard_;
+  Eigen::Vector3d init_bias_gyro_ = Eigen::Vector3d::Zero();
+  DivergenceReason pending_reset_ = DivergenceReason::kNone;  // for the next estimate
+  std::optional<NavState> last_lidar_state_;  // the newest state the LiDAR constrained
+  int lidar_lost_scans_ = 0;                  // consecutive IMU-only scans in a built map
+  int saturated_imu_ = 0;                     // samples at the IMU's range since the last scan
+  int clock_mismatch_scans_ = 0;              // consecutive scans whose stamps the IMU cannot match
   degeneracy::MapUpdatePolicy policy_;
   mapping::VoxelMap map_;
   std::deque<ImuSample> imu_;

@@ -13,6 +13,7 @@
 #include "factors/gicp_factor.h"
 #include "factors/lidar_hessian.h"
 #include "factors/loss.h"
+#include "lio/divergence_guard.h"
 #include "lio/imu_initializer.h"
 #include "mapping/correspondence.h"
 #include "mapping/normals.h"
@@ -65,6 +66,9 @@ struct OdometryParams {
   ImuInitParams init;
   Eigen::Isometry3d T_imu_lidar = Eigen::Isometry3d::Identity();
   double max_imu_gap = 0.05;  // s: a larger gap between IMU samples is reported
+  // The IMU's measurement ranges; a sample at its range is reported as saturated. 0: unknown.
+  double imu_acc_range = 0.0;   // m/s^2
+  double imu_gyro_range = 0.0;  // rad/s
   mapping::PreprocessParams preprocess;
   mapping::NormalParams normals;
   mapping::VoxelMapParams map;
@@ -77,6 +81,7 @@ struct OdometryParams {
   // long degenerate stretch cannot starve the map while the platform moves on (ealio's choice;
   // the paper does not say). 0 disables the override.
   int max_consecutive_gated = 10;
+  GuardParams guard;
 };
 
 // Applies the mode to the dependent switches (angle residual, map-update policy, Hessian).

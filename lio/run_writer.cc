@@ -63,7 +63,7 @@ std::string RunWriter::CsvHeader() {
          "point_to_plane,angle,solver_iterations,solver_ok,inserted,forced_insert,map_voxels," +
          degeneracy::ScanReportCsvHeader() +
          ",t_undistort_ms,t_preprocess_ms,t_associate_ms,t_solve_ms,t_degeneracy_ms,t_map_ms,"
-         "t_marginalize_ms,t_total_ms,warnings";
+         "t_marginalize_ms,t_total_ms,warnings,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz,reset";
 }
 
 std::string RunWriter::CsvRow(const Estimate& e) {
@@ -84,6 +84,10 @@ std::string RunWriter::CsvRow(const Estimate& e) {
     ss << ',' << Fixed(v);
   }
   ss << ',' << e.warnings.size();
+  for (const Eigen::Vector3d* v : {&e.state.v_world, &e.state.bias_acc, &e.state.bias_gyro}) {
+    ss << ',' << Fixed(v->x(), 6) << ',' << Fixed(v->y(), 6) << ',' << Fixed(v->z(), 6);
+  }
+  ss << ',' << ToString(e.reset);
   return ss.str();
 }
 
@@ -113,6 +117,7 @@ void RunWriter::Add(const Estimate& e) {
   forced_ += e.forced_insert;
   imu_only_ += !e.lidar_used;
   warnings_ += static_cast<int>(e.warnings.size());
+  if (e.reset != DivergenceReason::kNone) resets_.push_back({e.time, ToString(e.reset)});
   if (e.time - last_summary_time_ >= kSummaryPeriod) {
     last_summary_time_ = e.time;
     WriteSummary("running");
@@ -130,7 +135,8 @@ void RunWriter::WriteSummary(const std::string& status, const std::vector<std::s
     << ",\n  \"window_size\": " << info_.window_size << ",\n  \"scans\": " << totals_.size()
     << ",\n  \"duration_s\": " << Fixed(duration) << ",\n  \"gated_scans\": " << gated_
     << ",\n  \"forced_inserts\": " << forced_ << ",\n  \"imu_only_scans\": " << imu_only_
-    << ",\n  \"warnings\": " << warnings_
+    << ",\n  \"warnings\": " << warnings_ << ",\n  \"resets\": " << resets_.size()
+    << ",\n  \"reset_events\": [" << ResetEventsJson() << "]"
     << ",\n  \"time_ms\": {\"median\": " << Fixed(Percentile(totals_, 0.5))
     << ", \"p99\": " << Fixed(Percentile(totals_, 0.99))
     << ", \"max\": " << Fixed(Percentile(totals_, 1.0)) << "},\n  \"stage_mean_ms\": {"
@@ -151,6 +157,16 @@ void RunWriter::WriteSummary(const std::string& status, const std::vector<std::s
     if (!out) throw io::IoError(io::IoErrorCode::kWriteFailed, tmp + ": write failed");
   }
   std::filesystem::rename(tmp, path);
+}
+
+std::string RunWriter::ResetEventsJson() const {
+  std::ostringstream j;
+  j << std::setprecision(15);
+  for (size_t i = 0; i < resets_.size(); ++i) {
+    j << (i ? ", " : "") << "{\"time\": " << resets_[i].first
+      << ", \"reason\": " << JsonString(resets_[i].second) << "}";
+  }
+  return j.str();
 }
 
 void RunWriter::WriteMap(const mapping::VoxelMap& map) {

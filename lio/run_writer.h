@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -48,7 +49,10 @@ class RunWriter {
   std::ofstream scans_;
   std::vector<double> totals_;  // per-scan total ms
   StageTimings sums_;
+  std::string ResetEventsJson() const;
+
   int gated_ = 0, forced_ = 0, imu_only_ = 0, warnings_ = 0;
+  std::vector<std::pair<double, std::string>> resets_;  // time and reason of each restart
   double first_time_ = 0.0, last_time_ = 0.0, last_summary_time_ = 0.0;
 };
 

@@ -99,6 +99,10 @@ SlidingWindowEstimator::SlidingWindowEstimator(const OdometryParams& params) : p
 SlidingWindowEstimator::~SlidingWindowEstimator() = default;
 
 void SlidingWindowEstimator::Initialize(const NavState& state) {
+  Restart(state, params_.estimator.init_velocity_sigma);
+}
+
+void SlidingWindowEstimator::Restart(const NavState& state, double velocity_sigma) {
   window_.clear();
   State& s = window_.emplace_back();
   s.time = state.time;
@@ -107,7 +111,7 @@ void SlidingWindowEstimator::Initialize(const NavState& state) {
   const EstimatorParams& e = params_.estimator;
   Eigen::Matrix<double, 15, 1> sigma;
   sigma << Eigen::Vector3d::Constant(e.init_position_sigma), e.init_attitude_sigma,
-      e.init_attitude_sigma, e.init_yaw_sigma, Eigen::Vector3d::Constant(e.init_velocity_sigma),
+      e.init_attitude_sigma, e.init_yaw_sigma, Eigen::Vector3d::Constant(velocity_sigma),
       Eigen::Vector3d::Constant(e.init_acc_bias_sigma),
       Eigen::Vector3d::Constant(e.init_gyro_bias_sigma);
   std::vector<factors::KeptBlock> blocks = {

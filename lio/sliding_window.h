@@ -55,6 +55,9 @@ class SlidingWindowEstimator {
 
   // Starts the window at `state` with the initial prior of EstimatorParams.
   void Initialize(const NavState& state);
+  // The same after a divergence or an unbridgeable IMU gap: the velocity is an estimate, not
+  // a still start, so its prior is `velocity_sigma` (m/s).
+  void Restart(const NavState& state, double velocity_sigma);
   bool initialized() const { return !window_.empty(); }
 
   // The newest state of the window.
