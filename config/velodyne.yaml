@@ -97,7 +97,7 @@ degeneracy:                      # the paper's eqs. (10)-(15)
   alpha: 0.5                     # rotation vs translation in s_struct
   gamma: 0.7                     # s_struct vs s_angle in s_deg
   epsilon: 1.0e-6
-  score_mapping: observability   # observability (default) | literal (eq. 11 as printed) | log
+  score_mapping: log             # log (default) | observability (eq. 11 turned over) | literal
   log_decades: 2.0
   hessian_point_to_plane: true   # residuals whose J^T J forms H
   hessian_angle: true
@@ -105,10 +105,11 @@ degeneracy:                      # the paper's eqs. (10)-(15)
   hessian_apply_loss: true
 
 map_update:                      # the degeneracy-guided voxel update (mode full)
-  tau_global: 0.62               # s_deg below this: the scan does not enter the map
+  tau_global: 0.56               # s_deg below this: the scan does not enter the map (both
+                                 # blocks at kappa 100, see degeneracy/map_update_policy.h)
   beta: 0.8                      # q_v <- beta q_v + (1 - beta) s_deg
-  protect_confidence: 0.68
-  protect_margin: 0.05
+  protect_confidence: 0.80
+  protect_margin: 0.10
   max_consecutive_gated: 10      # then one scan is inserted anyway (0: never)
 
 guard:                           # divergence guard: a state out of these bounds is not kept;

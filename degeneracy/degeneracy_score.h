@@ -9,18 +9,20 @@
 // the scores "decrease monotonically as the system becomes more ill-conditioned", and the frame
 // gate s_deg < tau_global disables the map update, so a LOW s_deg must mean degenerate. Read
 // literally, the gate would drop the well-conditioned scans. ealio therefore implements the
-// text's intent by default and keeps the printed formula behind a switch:
+// text's intent and keeps the printed formula behind a switch:
 //
-//   kObservability (default): s = exp(-(1 - 1/max(kappa, 1)))   in (1/e, 1], 1 at kappa = 1,
+//   kObservability:           s = exp(-(1 - 1/max(kappa, 1)))   in (1/e, 1], 1 at kappa = 1,
 //                             strictly decreasing. It is exactly 1 - s_literal, i.e. eq. (11)'s
 //                             own bounded shape turned the right way up.
 //   kLiteral:                 s = 1 - exp(-(1 - 1/max(kappa, 1)))  in [0, 1 - 1/e), increasing
 //                             (eq. (11) as printed; only for reproducing the formula).
-//   kLogObservability:        s = exp(-log10(max(kappa, 1)) / log_decades)  in (0, 1],
-//                             decreasing. 1/kappa saturates once kappa > ~20, so the two
-//                             mappings above barely separate kappa = 50 from kappa = 1e6; this
-//                             one keeps resolving degeneracy over many decades. Offered and
-//                             measured in the tests; not the default (it is not the paper's).
+//   kLogObservability         s = exp(-log10(max(kappa, 1)) / log_decades)  in (0, 1],
+//   (default):                decreasing. 1/kappa saturates once kappa > ~20, so the two
+//                             mappings above barely separate kappa = 50 from kappa = 1e6 and
+//                             a gate on them drops well-conditioned outdoor scans (kappa 5-50);
+//                             this one keeps resolving degeneracy over many decades. It is
+//                             ealio's choice, not the paper's formula (see map_update_policy.h
+//                             for the gate it implies).
 //
 // The angle score s_angle = exp(-e_theta_bar) (eq. 14) already decreases with misalignment, so
 // under the default every score in this file reads "1 = well constrained".
@@ -38,7 +40,7 @@ struct DegeneracyParams {
   double alpha = 0.5;     // eq. (12): weight of the rotation score in s_struct
   double gamma = 0.7;     // eq. (15): weight of s_struct against s_angle in s_deg
   double epsilon = 1e-6;  // eq. (10): floor of lambda_min (absolute, in the units of H)
-  ScoreMapping mapping = ScoreMapping::kObservability;
+  ScoreMapping mapping = ScoreMapping::kLogObservability;
   double log_decades = 2.0;  // kLogObservability only: decades of kappa per factor of 1/e
 };
 

@@ -20,12 +20,12 @@ MapUpdateParams RecommendedMapUpdateParams(ScoreMapping mapping, MapUpdateMode m
   p.mode = mode;
   switch (mapping) {
     case ScoreMapping::kObservability:
-      break;  // the struct defaults
-    case ScoreMapping::kLogObservability:
-      p.tau_global = 0.70;
-      p.protect_confidence = 0.80;
-      p.protect_margin = 0.10;
+      p.tau_global = 0.62;
+      p.protect_confidence = 0.68;
+      p.protect_margin = 0.05;
       break;
+    case ScoreMapping::kLogObservability:
+      break;  // the struct defaults
     case ScoreMapping::kLiteral:
       p.tau_global = 0.0;
       p.protect_confidence = 1.0;

@@ -19,10 +19,14 @@
 // they refuse.
 //
 // Thresholds live on the scale of the score mapping. The struct defaults suit the default score
-// (ScoreMapping::kObservability, alpha = 0.5, gamma = 0.7), where s_deg is in (0.56, 1] for
-// well-aligned normals: the ray-cast test scenes score about 0.76 (closed room), 0.58 (corridor)
-// and 0.56 (single plane), and tau_global = 0.62 passes a scan only if, roughly, both blocks have
-// kappa below ~5. RecommendedMapUpdateParams gives consistent thresholds for each mapping.
+// (ScoreMapping::kLogObservability, log_decades = 2, alpha = 0.5, gamma = 0.7). The gate is set
+// where a scan whose rotation and translation blocks both have kappa = 100 (a direction with 1%
+// of the strongest one's information) and perfectly aligned normals would score:
+// tau = gamma exp(-1) + (1 - gamma) = 0.56. Under eq. (11)'s own shape (kObservability) the
+// score saturates at kappa ~ 20, so no threshold there separates a well-conditioned outdoor
+// scan (kappa 5-50) from a degenerate one; there the demo's scans scored about 0.6 against the
+// 0.62 that the test scenes suggest, and a third of them were gated.
+// RecommendedMapUpdateParams gives consistent thresholds for each mapping.
 #pragma once
 
 #include <optional>
@@ -35,10 +39,10 @@ enum class MapUpdateMode { kPlain, kDegeneracyAware };
 
 struct MapUpdateParams {
   MapUpdateMode mode = MapUpdateMode::kDegeneracyAware;
-  double tau_global = 0.62;          // eq. (16)
+  double tau_global = 0.56;          // eq. (16)
   double beta = 0.8;                 // eq. (17): weight kept by the old confidence
-  double protect_confidence = 0.68;  // a voxel at or above this is protected ...
-  double protect_margin = 0.05;      // ... from scans scoring more than this below it
+  double protect_confidence = 0.80;  // a voxel at or above this is protected ...
+  double protect_margin = 0.10;      // ... from scans scoring more than this below it
 };
 
 struct VoxelVerdict {
@@ -50,7 +54,7 @@ struct VoxelVerdict {
 // Thresholds consistent with a score mapping at alpha = 0.5, gamma = 0.7 (checked on the test
 // scenes: the room passes, the corridor and the plane are gated):
 //   kObservability     tau 0.62, protect q >= 0.68 against scans more than 0.05 below;
-//   kLogObservability  tau 0.70, protect q >= 0.80 against scans more than 0.10 below;
+//   kLogObservability  tau 0.56, protect q >= 0.80 against scans more than 0.10 below;
 //   kLiteral           tau 0 and no protection: the printed eq. (11) gives the well-conditioned
 //                      scans the LOW scores, so no gate in the paper's direction (s < tau drops
 //                      the scan) is meaningful; the map update is left open.

@@ -347,22 +347,26 @@ void Odometry::UpdateMap(const std::vector<Eigen::Vector3d>& points_body, Estima
   points_world.reserve(points_body.size());
   for (const Eigen::Vector3d& p : points_body) points_world.push_back(T * p);
 
-  const bool aware =
-      e->has_degeneracy && params_.map_update.mode == degeneracy::MapUpdateMode::kDegeneracyAware;
+  const bool aware = params_.map_update.mode == degeneracy::MapUpdateMode::kDegeneracyAware;
   mapping::InsertStats stats;
   if (!aware) {
     stats = map_.Insert(points_world);
   } else {
-    const double s_deg = e->degeneracy.assessment.s_deg;
-    const bool accepted = policy_.FrameAccepted(s_deg);
-    const bool forced = !accepted && params_.max_consecutive_gated > 0 &&
-                        consecutive_gated_ >= params_.max_consecutive_gated;
-    e->degeneracy.gated = !accepted && !forced;
-    e->forced_insert = forced;
-    consecutive_gated_ = accepted || forced ? 0 : consecutive_gated_ + 1;
-    if (e->degeneracy.gated) return;
-    // A forced scan enters as the policy's new voxels would, at its own (low) confidence.
-    const double score = forced ? params_.map_update.tau_global : s_deg;
+    // A scan without an assessment (the bootstrap) or forced past the gate enters at the
+    // lowest confidence the gate accepts: at 1.0 its voxels would be protected from every
+    // later scan, and the map would freeze on its first, unregistered scans.
+    double score = params_.map_update.tau_global;
+    if (e->has_degeneracy) {
+      const double s_deg = e->degeneracy.assessment.s_deg;
+      const bool accepted = policy_.FrameAccepted(s_deg);
+      const bool forced = !accepted && params_.max_consecutive_gated > 0 &&
+                          consecutive_gated_ >= params_.max_consecutive_gated;
+      e->degeneracy.gated = !accepted && !forced;
+      e->forced_insert = forced;
+      consecutive_gated_ = accepted || forced ? 0 : consecutive_gated_ + 1;
+      if (e->degeneracy.gated) return;
+      if (accepted) score = s_deg;
+    }
     stats = map_.Insert(points_world, [&](const mapping::Voxel* v) {
       const auto verdict =
           policy_.Decide(v ? std::optional<double>(v->confidence) : std::nullopt, score);

@@ -60,7 +60,10 @@ TEST(AnalyzeBlock, EpsilonGuardsASingularBlock) {
 // A block with no information at all is the degenerate limit, not "perfectly conditioned".
 TEST(AnalyzeBlock, ZeroBlockIsFullyDegenerate) {
   EXPECT_EQ(AnalyzeBlock(Eigen::Matrix3d::Zero(), 1e-6).kappa, kInf);
-  const DegeneracyAssessment a = AssessDegeneracy(Hessian6::Zero(), std::nullopt);
+  // The limit of each mapping: 0 under the default (log), 1/e under eq. (11)'s shape.
+  EXPECT_EQ(AssessDegeneracy(Hessian6::Zero(), std::nullopt).s_deg, 0.0);
+  const DegeneracyAssessment a = AssessDegeneracy(Hessian6::Zero(), std::nullopt,
+                                                  WithMapping(ScoreMapping::kObservability));
   EXPECT_NEAR(a.s_deg, std::exp(-1.0), 1e-15);
 }
 
@@ -123,9 +126,10 @@ TEST(AngleScore, IsExpOfMinusTheMeanResidual) {
   EXPECT_THROW(AngleScore(kInf), DegeneracyError);
 }
 
-// Eqs. (10)-(15) end to end on eigenvalues chosen by hand: kappa_t = 4, kappa_r = 10.
+// Eqs. (10)-(15) end to end on eigenvalues chosen by hand: kappa_t = 4, kappa_r = 10, under
+// eq. (11)'s own shape (the default log mapping is checked on the same values below).
 TEST(AssessDegeneracy, HandComputedEndToEnd) {
-  DegeneracyParams p;
+  DegeneracyParams p = WithMapping(ScoreMapping::kObservability);
   p.alpha = 0.3;
   p.gamma = 0.6;
   const Hessian6 H =
@@ -140,6 +144,11 @@ TEST(AssessDegeneracy, HandComputedEndToEnd) {
   ASSERT_TRUE(a.s_angle.has_value());
   EXPECT_NEAR(*a.s_angle, std::exp(-0.2), 1e-15);
   EXPECT_NEAR(a.s_deg, 0.6 * (0.3 * s_r + 0.7 * s_t) + 0.4 * std::exp(-0.2), 1e-12);
+
+  p.mapping = ScoreMapping::kLogObservability;  // log_decades 2
+  const DegeneracyAssessment b = AssessDegeneracy(H, 0.2, p);
+  EXPECT_NEAR(b.s_t, std::exp(-std::log10(4.0) / 2), 1e-12);
+  EXPECT_NEAR(b.s_r, std::exp(-0.5), 1e-12);
 }
 
 // The blocks are read in core/pose.h's order: translation first.

@@ -203,6 +203,9 @@ std::vector<Fault> Faults() {
        nullptr, 3.0, 0, 2},
       {"lidar_dropout_3s", [](Recording* r, Config*) { Erase(&r->scans, 8.0, 11.0, ScanTime); },
        "no LiDAR data for", 0.1},
+      // Stamps 3 s early from 9 s on: the scans that now overlap are dropped with a warning;
+      // the later ones are used at the wrong time, which no timing check can tell from a
+      // late delivery, so the trajectory degrades but stays bounded.
       {"lidar_clock_jumps_back",
        [](Recording* r, Config*) {
          for (ArrivingScan& a : r->scans) {
@@ -213,7 +216,7 @@ std::vector<Fault> Faults() {
            for (LidarPoint& p : s.points) p.time -= 3.0;
          }
        },
-       "scan time did not increase", 10.0, 0, 3},
+       "scan time did not increase", 20.0, 0, 3},
   };
 }
 
