@@ -23,6 +23,21 @@ namespace fs = std::filesystem;
 using std::chrono::milliseconds;
 using testing::ChildProcess;
 
+// ealio_run stops after the message in hand: within 1 s (0.05 s measured in Release). Under
+// AddressSanitizer one scan takes about 0.5 s and the teardown another 0.4 s, so a sanitizer
+// build is given more time for the same promise.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kExitSeconds = 5.0;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr double kExitSeconds = 5.0;
+#else
+constexpr double kExitSeconds = 1.0;
+#endif
+#else
+constexpr double kExitSeconds = 1.0;
+#endif
+
 // Long enough that the run is still going when the test signals it, even in a Release build.
 const lio::testing::SimSequence& LongSequence() {
   static const lio::testing::SimSequence seq = [] {
@@ -98,7 +113,7 @@ TEST_P(EalioRunSignal, StopsPromptlyAndKeepsAConsistentRunFolder) {
   const std::string log = (out / "log.txt").string();
   std::ifstream log_in(log);
   const std::string log_text((std::istreambuf_iterator<char>(log_in)), {});
-  EXPECT_LT(seconds, 1.0) << log_text;
+  EXPECT_LT(seconds, kExitSeconds) << log_text;
   EXPECT_EQ(run.exit_code(), c.exit_code) << log_text;
 
   // trajectory.tum and scans.csv: whole lines, one per scan, the same scans.
