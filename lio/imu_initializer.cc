@@ -39,7 +39,8 @@ std::optional<ImuInitResult> ImuInitializer::Add(const ImuSample& sample) {
   if (std::abs(acc_mean.norm() - params_.gravity) > params_.gravity_tolerance) {
     std::ostringstream why;
     why << "mean specific force at rest is " << acc_mean.norm() << " m/s^2, expected "
-        << params_.gravity << ": check the IMU acceleration unit (g or m/s^2) in the config";
+        << params_.gravity
+        << ": check the IMU acceleration unit (input.imu_acc_unit: g or m/s2) in the config";
     throw std::runtime_error(why.str());
   }
   ImuInitResult out;
