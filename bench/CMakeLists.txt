@@ -16,3 +16,9 @@ foreach(_src IN LISTS _benches)
   target_link_libraries(ealio_${_name} PRIVATE ${_lib} benchmark::benchmark_main)
   ealio_set_target_properties(ealio_${_name})
 endforeach()
+
+# Not a Google Benchmark: a plain program that streams a long simulated sequence through
+# lio::Odometry and checks memory, per-scan time and quaternion norms (docs/long_run.md).
+add_executable(ealio_long_run long_run.cc)
+target_link_libraries(ealio_long_run PRIVATE ealio::lio ealio::sim gflags)
+ealio_set_target_properties(ealio_long_run)

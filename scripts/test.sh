@@ -20,6 +20,7 @@ jobs=$(nproc)
 cmake -S . -B "$build_dir" "${cmake_args[@]}"
 cmake --build "$build_dir" -j "$jobs"
 ctest_args=()
-# The suite smoke is a Release-speed job; under the sanitizers it only repeats the apps tests.
-[ "$build_dir" = build-asan ] && ctest_args=(-LE suite)
+# The suite smoke and the long-run gate are Release-speed jobs; under the sanitizers the first
+# only repeats the apps tests and the second is not built (no benchmarks there).
+[ "$build_dir" = build-asan ] && ctest_args=(-LE 'suite|long')
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" "${ctest_args[@]}"

@@ -48,6 +48,17 @@ if(EALIO_BUILD_APPS)
   set_tests_properties(suite_runner_quick PROPERTIES LABELS suite TIMEOUT 900)
 endif()
 
+# The long-run gate (docs/long_run.md): three minutes of the demo loop streamed into Odometry
+# with a map that is full within seconds; fails on a memory leak, a per-scan time that grows or
+# a quaternion norm that drifts. A Release-speed job, like the suite smoke.
+if(TARGET ealio_long_run)
+  add_test(NAME long_run_quick
+    COMMAND ealio_long_run --scene demo --minutes 3 --row_seconds 20 --map_capacity 3000
+      --out ${CMAKE_CURRENT_BINARY_DIR}/long_run_quick.csv --max_rss_slope_mb_per_hour 100
+      --max_time_slope_ms_per_hour 400 --max_quat_error 1e-9)
+  set_tests_properties(long_run_quick PROPERTIES LABELS long TIMEOUT 900)
+endif()
+
 # A separate project builds against the installed tree with find_package(ealio).
 string(REPLACE ";" "," _ealio_sanitizers "${EALIO_SANITIZERS}")
 add_test(NAME consumer_find_package
