@@ -62,8 +62,8 @@ TEST(AnalyzeBlock, ZeroBlockIsFullyDegenerate) {
   EXPECT_EQ(AnalyzeBlock(Eigen::Matrix3d::Zero(), 1e-6).kappa, kInf);
   // The limit of each mapping: 0 under the default (log), 1/e under eq. (11)'s shape.
   EXPECT_EQ(AssessDegeneracy(Hessian6::Zero(), std::nullopt).s_deg, 0.0);
-  const DegeneracyAssessment a = AssessDegeneracy(Hessian6::Zero(), std::nullopt,
-                                                  WithMapping(ScoreMapping::kObservability));
+  const DegeneracyAssessment a =
+      AssessDegeneracy(Hessian6::Zero(), std::nullopt, WithMapping(ScoreMapping::kObservability));
   EXPECT_NEAR(a.s_deg, std::exp(-1.0), 1e-15);
 }
 
