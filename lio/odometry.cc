@@ -205,12 +205,7 @@ void Odometry::GuardScan(const NavState& predicted, const NavState& previous, So
   const GuardVerdict verdict = guard_.Check(predicted, e->state, report->solver_ok);
   if (verdict.diverged()) {
     Restart(FallbackState(predicted, previous), verdict.reason, verdict.detail);
-  } else if (report->lidar_used) {
-    lidar_lost_scans_ = 0;
-    last_lidar_state_ = e->state;
-    return;
-  } else if (!map_.empty() && ++lidar_lost_scans_ >= params_.guard.max_lidar_lost_scans &&
-             last_lidar_state_ && params_.guard.enabled) {
+  } else if (LidarLost(report->lidar_used, e->state)) {
     // Back to where the LiDAR last agreed, carried on at its velocity; the attitude from
     // the gyroscope, which does not drift like the position.
     NavState s = AcrossGap(*last_lidar_state_, e->time);
@@ -224,6 +219,16 @@ void Odometry::GuardScan(const NavState& predicted, const NavState& previous, So
   e->state = estimator_.Latest();
   e->lidar_used = false;
   report->lidar_used = false;  // the rejected solve says nothing about the geometry
+}
+
+bool Odometry::LidarLost(bool lidar_used, const NavState& state) {
+  if (lidar_used) {
+    lidar_lost_scans_ = 0;
+    last_lidar_state_ = state;
+    return false;
+  }
+  return !map_.empty() && ++lidar_lost_scans_ >= params_.guard.max_lidar_lost_scans &&
+         last_lidar_state_ && params_.guard.enabled;
 }
 
 void Odometry::Restart(const NavState& state, DivergenceReason reason, const std::string& detail) {

@@ -114,6 +114,9 @@ class Odometry {
   // Restarts when the guard rejects the solve or the LiDAR has been lost for too long.
   void GuardScan(const NavState& predicted, const NavState& previous, SolveReport* report,
                  Estimate* e);
+  // Counts the scans without LiDAR matches in a built map (remembering the last state the
+  // LiDAR constrained); true once there are guard.max_lidar_lost_scans in a row.
+  bool LidarLost(bool lidar_used, const NavState& state);
   // Clears the map and restarts the window at `state`; the next scans rebuild the map.
   void Restart(const NavState& state, DivergenceReason reason, const std::string& detail);
   void Emit(Estimate estimate);
