@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <string>
-#include <utility>
 
 #include "mapping/mapping_error.h"
 
@@ -16,34 +16,61 @@ PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell_siz
                        std::to_string(cell_size));
   }
   inv_cell_size_ = 1.0 / cell_size;
-  std::vector<std::pair<VoxelKey, std::int32_t>> keyed;
-  keyed.reserve(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    VoxelKey key;
-    if (KeyOfPoint(points[i], &key)) keyed.emplace_back(key, static_cast<std::int32_t>(i));
-  }
-  std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) {
-    return a.first != b.first ? a.first < b.first : a.second < b.second;
-  });
-  order_.reserve(keyed.size());
-  for (std::size_t i = 0; i < keyed.size(); ++i) {
-    if (i == 0 || keyed[i].first != keyed[i - 1].first) {
-      cell_keys_.push_back(keyed[i].first);
-      cell_start_.push_back(static_cast<std::int32_t>(i));
-    }
-    order_.push_back(keyed[i].second);
-  }
-  cell_start_.push_back(static_cast<std::int32_t>(order_.size()));
-
-  // Load factor <= 1/2 keeps linear probing short.
+  // Load factor <= 1/2 keeps linear probing short (a cell per point at most).
   std::size_t table_size = 16;
-  while (table_size < 2 * cell_keys_.size()) table_size *= 2;
+  while (table_size < 2 * points.size()) table_size *= 2;
   table_.assign(table_size, -1);
   table_mask_ = table_size - 1;
-  for (int c = 0; c < num_cells(); ++c) {
-    std::uint64_t h = HashKey(cell_keys_[c]) & table_mask_;
-    while (table_[h] >= 0) h = (h + 1) & table_mask_;
-    table_[h] = c;
+
+  // Grouping by hashing, then a counting sort: linear in the points, where sorting them by
+  // key was the largest part of building the grid. Only the (far fewer) cells are sorted,
+  // so that the layout does not depend on the order of the input points.
+  std::vector<std::int32_t> cell_of(points.size(), -1);
+  std::vector<std::int32_t> count;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    VoxelKey key;
+    if (!KeyOfPoint(points[i], &key)) continue;
+    std::uint64_t h = HashKey(key) & table_mask_;
+    while (table_[h] >= 0 && cell_keys_[table_[h]] != key) h = (h + 1) & table_mask_;
+    if (table_[h] < 0) {
+      table_[h] = num_cells();
+      cell_keys_.push_back(key);
+      count.push_back(0);
+    }
+    cell_of[i] = table_[h];
+    ++count[table_[h]];
+  }
+  SortCellsByKey(&cell_of, &count);
+  cell_start_.assign(cell_keys_.size() + 1, 0);
+  for (std::size_t c = 0; c < count.size(); ++c) cell_start_[c + 1] = cell_start_[c] + count[c];
+  order_.resize(cell_start_.back());
+  std::vector<std::int32_t> next(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (cell_of[i] >= 0) order_[next[cell_of[i]]++] = static_cast<std::int32_t>(i);
+  }
+}
+
+void PointGrid::SortCellsByKey(std::vector<std::int32_t>* cell_of,
+                               std::vector<std::int32_t>* count) {
+  std::vector<std::int32_t> by_key(cell_keys_.size());
+  std::iota(by_key.begin(), by_key.end(), 0);
+  std::sort(by_key.begin(), by_key.end(),
+            [&](std::int32_t a, std::int32_t b) { return cell_keys_[a] < cell_keys_[b]; });
+  std::vector<std::int32_t> rank(by_key.size());
+  for (std::size_t r = 0; r < by_key.size(); ++r) rank[by_key[r]] = static_cast<std::int32_t>(r);
+  std::vector<VoxelKey> keys(by_key.size());
+  std::vector<std::int32_t> counts(by_key.size());
+  for (std::size_t r = 0; r < by_key.size(); ++r) {
+    keys[r] = cell_keys_[by_key[r]];
+    counts[r] = (*count)[by_key[r]];
+  }
+  cell_keys_.swap(keys);
+  count->swap(counts);
+  for (std::int32_t& c : *cell_of) {
+    if (c >= 0) c = rank[c];
+  }
+  for (std::int32_t& c : table_) {
+    if (c >= 0) c = rank[c];
   }
 }
 

@@ -1,5 +1,5 @@
 // A uniform grid over one scan's points, for neighbour searches without a k-d tree: the
-// points sorted by cell (cells in key order, points in index order within a cell) and an
+// points grouped by cell (cells in key order, points in index order within a cell) and an
 // open-addressing table from cell key to cell. Built once per scan; queries allocate nothing.
 #pragma once
 
@@ -69,6 +69,9 @@ class PointGrid {
   }
 
  private:
+  // Renumbers the cells (keys, counts, the points' cells and the table) in key order.
+  void SortCellsByKey(std::vector<std::int32_t>* cell_of, std::vector<std::int32_t>* count);
+
   const std::vector<Eigen::Vector3d>* points_;
   double cell_size_;
   double inv_cell_size_;
