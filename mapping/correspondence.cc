@@ -69,6 +69,10 @@ CorrespondenceSearch::CorrespondenceSearch(const VoxelMap& map, const Correspond
           "plane_radius must be in (0, voxel_size], got " + std::to_string(params_.plane_radius));
   require(std::isfinite(params_.plane_max_residual) && params_.plane_max_residual > 0.0,
           "plane_max_residual must be positive");
+  require(std::isfinite(params_.plane_max_voxel_angle_deg) &&
+              params_.plane_max_voxel_angle_deg >= 0.0 && params_.plane_max_voxel_angle_deg < 90.0,
+          "plane_max_voxel_angle_deg must be in [0, 90)");
+  cos_max_voxel_angle_ = std::cos(params_.plane_max_voxel_angle_deg * M_PI / 180.0);
 }
 
 bool CorrespondenceSearch::FindGicpTarget(const Eigen::Vector3d& p_world, GicpTarget* out) const {
@@ -159,8 +163,18 @@ bool CorrespondenceSearch::FitPlane(const Eigen::Vector3d& p_world, PlaneTarget*
   // Collinear neighbours (l_mid ~ 0) pass the residual test for any plane through their
   // line, so they are rejected as well.
   const double tiny = 1e-12 * std::max(shape.eigenvalues(2), 1e-300);
-  out->valid = out->max_residual <= params_.plane_max_residual && shape.eigenvalues(1) > tiny;
+  out->valid = out->max_residual <= params_.plane_max_residual && shape.eigenvalues(1) > tiny &&
+               AgreesWithVoxel(*out);
   return out->valid;
+}
+
+bool CorrespondenceSearch::AgreesWithVoxel(const PlaneTarget& plane) const {
+  if (params_.plane_max_voxel_angle_deg <= 0.0) return true;
+  VoxelKey key;
+  if (!map_.KeyOfPoint(plane.nearest, &key)) return false;
+  const Voxel* v = map_.Find(key);
+  if (v == nullptr || !v->has_covariance) return false;
+  return std::abs(v->normal.dot(plane.normal)) >= cos_max_voxel_angle_;
 }
 
 bool CorrespondenceSearch::FindPlane(const Eigen::Vector3d& p_world,

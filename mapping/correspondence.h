@@ -29,6 +29,11 @@ struct CorrespondenceParams {
   // covers the 3x3x3 voxels around the point, which holds every point within one voxel size.
   double plane_radius = 0.5;        // m
   double plane_max_residual = 0.1;  // m; every neighbour must lie this close to the plane
+  // The fitted plane must agree within this angle with the plane of the voxel that holds the
+  // nearest neighbour (0: no check). Five neighbours on one scan line across a corner or an
+  // edge fit a plane through the line; that plane cuts the surfaces and pins the position
+  // along them (measured: most of the axial information in a uniform tunnel).
+  double plane_max_voxel_angle_deg = 0.0;
 };
 
 struct GicpTarget {
@@ -79,9 +84,11 @@ class CorrespondenceSearch {
 
  private:
   bool FitPlane(const Eigen::Vector3d& p_world, PlaneTarget* out) const;
+  bool AgreesWithVoxel(const PlaneTarget& plane) const;
 
   const VoxelMap& map_;
   CorrespondenceParams params_;
+  double cos_max_voxel_angle_ = 1.0;
 };
 
 }  // namespace ealio::mapping

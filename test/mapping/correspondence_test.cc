@@ -157,6 +157,48 @@ TEST(CorrespondenceTest, ScatteredNeighboursFailThePlaneTest) {
   EXPECT_GT(flat_accepted, 95);
 }
 
+// Scan lines across the corner of a floor (z = 0) and a wall (y = 0), one every 0.4 m along
+// the corner (x), each sampled every 2 cm: the five neighbours of a point near the corner lie
+// on one line, and the plane through that line (normal +x) cuts both surfaces.
+std::vector<Vector3d> ScanLinesAcrossACorner() {
+  std::vector<Vector3d> pts;
+  for (int line = 0; line < 20; ++line) {
+    const double x = 0.4 * line + 0.01;
+    for (int i = 0; i < 50; ++i) {
+      pts.emplace_back(x, 0.02 * i + 0.01, 0.0);  // on the floor
+      pts.emplace_back(x, 0.0, 0.02 * i + 0.01);  // up the wall
+    }
+  }
+  // Inserted in a shuffled order, as the points of several scans mix in a voxel.
+  std::shuffle(pts.begin(), pts.end(), std::mt19937(7));
+  return pts;
+}
+
+TEST(CorrespondenceTest, PlaneThroughOneScanLineIsRejectedByItsVoxel) {
+  VoxelMap map(MapParams());
+  map.Insert(ScanLinesAcrossACorner());
+  map.Insert(test::PlanePoints(Vector3d(11, 1, 0), Vector3d::UnitX(), Vector3d::UnitY(), 1.0, 4000,
+                               0.0, 3));
+  const Vector3d near_corner(2.06, 0.03, 0.03);  // beside a line, at the corner
+  const Vector3d on_floor(11.1, 1.1, 0.01);      // on a floor patch away from the corner
+
+  PlaneTarget plane;
+  CorrespondenceParams params;
+  params.plane_max_voxel_angle_deg = 0.0;  // no check
+  const CorrespondenceSearch unchecked(map, params);
+  ASSERT_TRUE(unchecked.FindPlane(near_corner, &plane));
+  EXPECT_GT(std::abs(plane.normal.x()), 0.99);  // the spurious plane across the corner
+
+  params.plane_max_voxel_angle_deg = 10.0;
+  const CorrespondenceSearch checked(map, params);
+  EXPECT_FALSE(checked.FindPlane(near_corner, &plane));
+  ASSERT_TRUE(checked.FindPlane(on_floor, &plane));
+  EXPECT_GT(std::abs(plane.normal.z()), 0.99);
+
+  params.plane_max_voxel_angle_deg = 90.0;
+  EXPECT_THROW(CorrespondenceSearch(map, params), MappingError);
+}
+
 TEST(CorrespondenceTest, FindNearestMatchesBruteForce) {
   VoxelMap map(MapParams());
   std::mt19937 rng(7);
