@@ -65,11 +65,13 @@ correspondence:
   plane_k: 5                     # neighbours a plane is fitted to
   plane_radius: 0.5              # m
   plane_max_residual: 0.1        # m
+  plane_max_voxel_angle_deg: 0.0  # the fit must agree this close with its voxel's plane (0: off)
 
 estimator:
   mode: full                     # baseline | angle | full (the paper's ablation)
   window_size: 1                 # states carried between scans
-  outer_iterations: 3            # association + solve rounds per scan
+  outer_iterations: 3            # association + solve rounds per scan at most
+  reassociation_distance: 0.02   # m; a point that moved less keeps its targets next round
   solver_iterations: 4           # Levenberg-Marquardt iterations per round
   use_gicp: true
   use_point_to_plane: true

@@ -97,6 +97,7 @@ void ReadMapping(YamlReader& r, OdometryParams* p) {
   r.Read("correspondence.plane_k", &p->correspondence.plane_k);
   r.Read("correspondence.plane_radius", &p->correspondence.plane_radius);
   r.Read("correspondence.plane_max_residual", &p->correspondence.plane_max_residual);
+  r.Read("correspondence.plane_max_voxel_angle_deg", &p->correspondence.plane_max_voxel_angle_deg);
 }
 
 void ReadEstimator(YamlReader& r, OdometryParams* p) {
@@ -106,6 +107,7 @@ void ReadEstimator(YamlReader& r, OdometryParams* p) {
     e.mode = ParseMode(mode);
   r.Read("estimator.window_size", &e.window_size);
   r.Read("estimator.outer_iterations", &e.outer_iterations);
+  r.Read("estimator.reassociation_distance", &e.reassociation_distance);
   r.Read("estimator.solver_iterations", &e.solver_iterations);
   r.Read("estimator.use_gicp", &e.use_gicp);
   r.Read("estimator.use_point_to_plane", &e.use_point_to_plane);

@@ -35,8 +35,12 @@ struct EstimatorParams {
   // States carried from one scan to the next; the solve covers these plus the new one. 1 is
   // the pure MAP update of the paper's eq. (1) with the IMU prior.
   int window_size = 1;
-  int outer_iterations = 3;   // association + solve rounds per scan
-  int solver_iterations = 4;  // Levenberg-Marquardt iterations per round
+  int outer_iterations = 3;  // association + solve rounds per scan at most
+  // A point whose world position moved less than this since its last search keeps its
+  // targets in the next round (0: search every round). The voxel and the neighbours found
+  // again would be the same but for points near a voxel face.
+  double reassociation_distance = 0.02;  // m
+  int solver_iterations = 4;             // Levenberg-Marquardt iterations per round
   bool use_gicp = true;
   bool use_point_to_plane = true;
   factors::GicpParams gicp;

@@ -3,7 +3,7 @@
 namespace ealio::lio {
 namespace {
 
-constexpr double kNormalCloudVoxel = 0.1;  // m
+constexpr double kNormalCloudVoxel = 0.2;  // m
 
 }  // namespace
 

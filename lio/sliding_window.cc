@@ -34,6 +34,13 @@ void WriteState(const NavState& s, double* pose, double* speed_bias) {
   sb << s.v_world, s.bias_acc, s.bias_gyro;
 }
 
+// An upper bound on how far the pose change from `before` to `after` moves a point within
+// `radius` of the body origin: |dt| + |dR| radius.
+double MaxPointShift(const double* before, const double* after, double radius) {
+  const double angle = PoseRotation(before).angularDistance(PoseRotation(after));
+  return (PosePosition(after) - PosePosition(before)).norm() + angle * radius;
+}
+
 }  // namespace
 
 NavState ToNavState(double time, const double* pose, const double* speed_bias) {
@@ -90,9 +97,21 @@ struct SlidingWindowEstimator::LidarTerms {
   }
 };
 
+// One scan point's map targets from its last search, and where the point was then.
+struct SlidingWindowEstimator::PointMatch {
+  bool searched = false;
+  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
+  mapping::GicpTarget gicp;
+  mapping::PlaneTarget plane;
+};
+
 SlidingWindowEstimator::SlidingWindowEstimator(const OdometryParams& params) : params_(params) {
   if (params_.estimator.window_size < 1) {
     throw std::invalid_argument("estimator.window_size must be at least 1");
+  }
+  if (!(params_.estimator.reassociation_distance >= 0.0) ||
+      !std::isfinite(params_.estimator.reassociation_distance)) {
+    throw std::invalid_argument("estimator.reassociation_distance must be finite and >= 0");
   }
 }
 
@@ -143,14 +162,18 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
 
   SolveReport report;
   std::unique_ptr<LidarTerms> terms;
+  std::vector<PointMatch> matches(scan.points.size());
+  double scan_radius = 0.0;
+  for (const Eigen::Vector3d& p : scan.points) scan_radius = std::max(scan_radius, p.norm());
   const int rounds = map.empty() ? 1 : std::max(1, params_.estimator.outer_iterations);
   for (int round = 0; round < rounds; ++round) {
     auto t0 = std::chrono::steady_clock::now();
-    terms = map.empty() ? nullptr : Associate(scan, map, s);
+    terms = map.empty() ? nullptr : Associate(scan, map, s, &matches);
     report.associate_ms += MsSince(t0);
     if (terms && terms->count() < params_.estimator.min_correspondences) terms.reset();
-    Solve(&s, terms.get(), /*final_round=*/!terms || round + 1 == rounds, &report);
-    if (!terms) break;  // IMU only: nothing to re-associate
+    const bool last = !terms || round + 1 == rounds;
+    const bool converged = Solve(&s, terms.get(), last, scan_radius, &report);
+    if (last || converged) break;
   }
   report.lidar_used = terms != nullptr;
   if (terms) {
@@ -166,28 +189,38 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
 }
 
 std::unique_ptr<SlidingWindowEstimator::LidarTerms> SlidingWindowEstimator::Associate(
-    const BodyScan& scan, const mapping::VoxelMap& map, const State& state) const {
+    const BodyScan& scan, const mapping::VoxelMap& map, const State& state,
+    std::vector<PointMatch>* matches) const {
   const EstimatorParams& e = params_.estimator;
   const bool use_angle = e.mode != Mode::kBaseline;
+  const bool want_plane = e.use_point_to_plane || use_angle;
   const Eigen::Matrix3d R = PoseRotation(state.pose).normalized().toRotationMatrix();
   const Eigen::Vector3d t = PosePosition(state.pose);
   const Eigen::Vector3d viewpoint = R * scan.sensor_origin + t;
   const double cos_max_angle = std::cos(e.max_normal_angle_deg * M_PI / 180.0);
+  const double reuse_d2 = e.reassociation_distance * e.reassociation_distance;
   const mapping::CorrespondenceSearch search(map, params_.correspondence);
   auto terms = std::make_unique<LidarTerms>();
   for (size_t i = 0; i < scan.points.size(); ++i) {
     const Eigen::Vector3d& p = scan.points[i];
     const Eigen::Vector3d p_world = R * p + t;
+    PointMatch& m = (*matches)[i];
+    if (!m.searched || (p_world - m.p_world).squaredNorm() >= reuse_d2) {
+      m.searched = true;
+      m.p_world = p_world;
+      if (!(e.use_gicp && scan.has_covariance[i] && search.FindGicpTarget(p_world, &m.gicp))) {
+        m.gicp.valid = false;
+      }
+      if (!(want_plane && search.FindPlane(p_world, viewpoint, &m.plane))) m.plane.valid = false;
+    }
     try {
-      mapping::GicpTarget g;
-      if (e.use_gicp && scan.has_covariance[i] && search.FindGicpTarget(p_world, &g) &&
-          (p_world - g.mean).norm() < e.max_gicp_distance) {
+      const mapping::GicpTarget& g = m.gicp;
+      if (g.valid && (p_world - g.mean).norm() < e.max_gicp_distance) {
         terms->gicp.push_back(
             factors::GicpTerm::Create(p, scan.covariances[i], g.mean, g.covariance, R, e.gicp));
       }
-      mapping::PlaneTarget plane;
-      if (!(e.use_point_to_plane || use_angle) || !search.FindPlane(p_world, viewpoint, &plane) ||
-          std::abs(plane.SignedDistance(p_world)) > e.max_point_to_plane_distance) {
+      const mapping::PlaneTarget& plane = m.plane;
+      if (!plane.valid || std::abs(plane.SignedDistance(p_world)) > e.max_point_to_plane_distance) {
         continue;
       }
       if (e.use_point_to_plane) {
@@ -210,8 +243,8 @@ std::unique_ptr<SlidingWindowEstimator::LidarTerms> SlidingWindowEstimator::Asso
   return terms;
 }
 
-void SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool final_round,
-                                   SolveReport* report) {
+bool SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool last_round,
+                                   double scan_radius, SolveReport* report) {
   auto t0 = std::chrono::steady_clock::now();
   ceres::Problem problem(BorrowingProblemOptions());
   for (State& s : window_) {
@@ -251,7 +284,7 @@ void SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool final_
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  std::vector<double> backup(newest->pose, newest->pose + kPoseSize);
+  const std::vector<double> backup(newest->pose, newest->pose + kPoseSize);
   ceres::Solve(options, &problem, &summary);
   report->iterations += static_cast<int>(summary.iterations.size()) - 1;
   if (!summary.IsSolutionUsable()) {
@@ -259,8 +292,12 @@ void SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool final_
     std::copy(backup.begin(), backup.end(), newest->pose);
   }
   report->solve_ms += MsSince(t0);
+  // Once the solve moves no point as far as the re-association distance, another round
+  // would find the same targets: the association has converged.
+  const bool converged =
+      MaxPointShift(backup.data(), newest->pose, scan_radius) < e.reassociation_distance;
 
-  if (terms && final_round) {
+  if (terms && (last_round || converged)) {
     t0 = std::chrono::steady_clock::now();
     factors::LidarHessianOptions h = params_.hessian;
     h.use_angle = h.use_angle && e.mode != Mode::kBaseline;
@@ -271,6 +308,7 @@ void SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool final_
     report->hessian = factors::ComputeLidarHessian(problem, newest->pose, terms->ids, h);
     report->hessian_ms += MsSince(t0);
   }
+  return converged;
 }
 
 void SlidingWindowEstimator::SummarizeLidar(State* newest, const LidarTerms& terms) {

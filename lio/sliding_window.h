@@ -79,11 +79,17 @@ class SlidingWindowEstimator {
     std::unique_ptr<factors::MarginalizationFactor> lidar_summary;  // null when no LiDAR
   };
   struct LidarTerms;
+  struct PointMatch;
 
+  // `matches` carries each point's map targets between the rounds of one scan: a point that
+  // moved less than estimator.reassociation_distance keeps them instead of a new search.
   std::unique_ptr<LidarTerms> Associate(const BodyScan& scan, const mapping::VoxelMap& map,
-                                        const State& state) const;
-  // One solve; on the final round also reads the LiDAR Hessian off the solved problem.
-  void Solve(State* newest, LidarTerms* terms, bool final_round, SolveReport* report);
+                                        const State& state, std::vector<PointMatch>* matches) const;
+  // One solve; true when it moved no point within `scan_radius` of the body as far as the
+  // re-association distance (converged). On the last round or once converged, it also reads
+  // the LiDAR Hessian off the solved problem.
+  bool Solve(State* newest, LidarTerms* terms, bool last_round, double scan_radius,
+             SolveReport* report);
   void SummarizeLidar(State* newest, const LidarTerms& terms);
   void MarginalizeOldest();
 

@@ -1,5 +1,8 @@
 #include "lio/odometry.h"
 
+#include <algorithm>
+#include <stdexcept>
+
 #include <gtest/gtest.h>
 
 #include "eval/evaluate.h"
@@ -56,6 +59,31 @@ TEST(Odometry, IsDeterministic) {
     EXPECT_EQ(a[i].state.p_world_imu, b[i].state.p_world_imu);
     EXPECT_EQ(a[i].state.q_world_imu.coeffs(), b[i].state.q_world_imu.coeffs());
   }
+}
+
+// Keeping the targets of points that moved less than the re-association distance, and
+// stopping the rounds once the solve moves no point that far, tracks as a fresh search in
+// every round does (0: the reference); a negative distance is refused.
+TEST(Odometry, ReassociationKeepsTheTrackOfAFullSearch) {
+  Config reference = SimConfig();
+  reference.odometry.estimator.reassociation_distance = 0.0;
+  const Config config = SimConfig();
+  ASSERT_GT(config.odometry.estimator.reassociation_distance, 0.0);
+  const auto a = RunOdometry(ShortDemoSequence().output.bag, reference);
+  const auto b = RunOdometry(ShortDemoSequence().output.bag, config);
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  int iterations_a = 0, iterations_b = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    worst = std::max(worst, (a[i].state.p_world_imu - b[i].state.p_world_imu).norm());
+    iterations_a += a[i].solver_iterations;
+    iterations_b += b[i].solver_iterations;
+  }
+  EXPECT_LT(worst, 0.02);
+  EXPECT_LT(iterations_b, iterations_a);  // fewer rounds were needed
+  Config bad = SimConfig();
+  bad.odometry.estimator.reassociation_distance = -0.1;
+  EXPECT_THROW(Odometry{bad.odometry}, std::invalid_argument);
 }
 
 class OdometryWindows : public ::testing::TestWithParam<int> {};
