@@ -17,11 +17,11 @@ scripts/install_deps.sh --fuzz
 root=$PWD
 build_dir=build-fuzz
 start=$(date +%s)
-# -O1 as in the sanitizer build: a quick build, and fast enough to fuzz. Only the libraries
+# -O1 -g1 as in the sanitizer build: a quick build, and fast enough to fuzz. Only the libraries
 # the fuzz targets link are built.
 mkdir -p "$build_dir"
 cmake -S . -B "$build_dir" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DEALIO_BUILD_FUZZERS=ON -DEALIO_BUILD_TESTS=OFF \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" -DEALIO_BUILD_FUZZERS=ON -DEALIO_BUILD_TESTS=OFF \
   -DEALIO_BUILD_APPS=OFF -DEALIO_BUILD_BENCHMARKS=OFF > "$build_dir/configure.log" 2>&1 ||
   { cat "$build_dir/configure.log"; exit 1; }
 cmake --build "$build_dir" -j "$(nproc)" --target "${targets[@]}"

@@ -10,8 +10,10 @@ build_dir=build
 cmake_args=(-DCMAKE_BUILD_TYPE=Release -DEALIO_BUILD_TESTS=ON)
 if [ "${1:-}" = "--sanitize" ]; then
   build_dir=build-asan
-  # -O1 keeps the sanitized build and run fast enough for CI; benchmarks are not built there.
-  cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g"
+  # -O1 keeps the sanitized build and run fast enough for CI; -g1 (line tables only) keeps
+  # file:line in the reports at a fraction of the full debug information's build time; benchmarks
+  # are not built there.
+  cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1"
               "-DEALIO_SANITIZERS=address;undefined" -DEALIO_BUILD_BENCHMARKS=OFF)
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
