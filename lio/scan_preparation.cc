@@ -25,7 +25,7 @@ PreparedScan ScanPreparation::Prepare(double time,
     mapping::PreprocessParams fine = preprocess_;
     fine.voxel_size = kNormalCloudVoxel;
     fine.estimate_covariance = false;
-    normals = normals_.Compute(pre.points, mapping::Preprocess(pre.filtered, fine).points,
+    normals = normals_.ComputeStable(pre.points, mapping::Preprocess(pre.filtered, fine).points,
                                Eigen::Vector3d::Zero());
   }
   const Eigen::Matrix3d R = T_imu_lidar_.linear();

@@ -39,6 +39,50 @@ MultiRadiusNormalEstimator::MultiRadiusNormalEstimator(const NormalParams& param
   cos_max_angle_ = std::cos(params_.max_angle_deg * kPi / 180.0);
 }
 
+std::vector<MultiRadiusNormal> MultiRadiusNormalEstimator::ComputeStable(
+    const std::vector<Eigen::Vector3d>& queries, const std::vector<Eigen::Vector3d>& cloud,
+    const Eigen::Vector3d& viewpoint) const {
+  const PointGrid grid(cloud, max_radius());
+  std::vector<MultiRadiusNormal> out(queries.size());
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    if (SmallestRegionIsPlanar(queries[i], grid, viewpoint, &out[i])) {
+      out[i] = ComputeOne(queries[i], grid, viewpoint);
+    }
+  }
+  return out;
+}
+
+bool MultiRadiusNormalEstimator::SmallestRegionIsPlanar(const Eigen::Vector3d& query,
+                                                        const PointGrid& grid,
+                                                        const Eigen::Vector3d& viewpoint,
+                                                        MultiRadiusNormal* out) const {
+  *out = MultiRadiusNormal();
+  out->num_radii = static_cast<int>(params_.radii.size());
+  if (!query.allFinite()) return false;
+  // The cells of the smaller cube are visited in the same order as by ComputeOne, so the
+  // region's sums, and the verdict, are the same.
+  const double r2 = params_.radii[0] * params_.radii[0];
+  MomentSums sums(query);
+  grid.ForEachInCube(query, params_.radii[0], [&](std::int32_t j) {
+    const Eigen::Vector3d& p = grid.point(j);
+    if ((p - query).squaredNorm() <= r2) sums.Add(p);
+  });
+  FillRegion(sums, query, viewpoint, &out->regions[0]);
+  return out->regions[0].valid && out->regions[0].planarity >= params_.min_planarity;
+}
+
+void MultiRadiusNormalEstimator::FillRegion(const MomentSums& sums, const Eigen::Vector3d& query,
+                                            const Eigen::Vector3d& viewpoint,
+                                            RadiusNormal* region) const {
+  region->num_neighbors = sums.count();
+  if (region->num_neighbors < params_.min_neighbors) return;
+  const SurfaceShape shape = AnalyzeCovariance(sums.Covariance(), /*fast=*/true);
+  region->valid = true;
+  region->planarity = shape.planarity;
+  const bool away = shape.normal.dot(viewpoint - query) < 0.0;
+  region->normal = away ? Eigen::Vector3d(-shape.normal) : shape.normal;
+}
+
 std::vector<MultiRadiusNormal> MultiRadiusNormalEstimator::Compute(
     const std::vector<Eigen::Vector3d>& queries, const std::vector<Eigen::Vector3d>& cloud,
     const Eigen::Vector3d& viewpoint) const {
@@ -67,16 +111,7 @@ MultiRadiusNormal MultiRadiusNormalEstimator::ComputeOne(const Eigen::Vector3d& 
     const double d2 = (p - query).squaredNorm();
     for (int k = out.num_radii - 1; k >= 0 && d2 <= r2[k]; --k) sums[k].Add(p);
   });
-  for (int k = 0; k < out.num_radii; ++k) {
-    RadiusNormal& region = out.regions[k];
-    region.num_neighbors = sums[k].count();
-    if (region.num_neighbors < params_.min_neighbors) continue;
-    const SurfaceShape shape = AnalyzeCovariance(sums[k].Covariance(), /*fast=*/true);
-    region.valid = true;
-    region.planarity = shape.planarity;
-    const bool away = shape.normal.dot(viewpoint - query) < 0.0;
-    region.normal = away ? Eigen::Vector3d(-shape.normal) : shape.normal;
-  }
+  for (int k = 0; k < out.num_radii; ++k) FillRegion(sums[k], query, viewpoint, &out.regions[k]);
   Classify(&out);
   return out;
 }

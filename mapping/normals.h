@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "mapping/covariance.h"
 #include "mapping/point_grid.h"
 
 namespace ealio::mapping {
@@ -54,6 +55,14 @@ class MultiRadiusNormalEstimator {
       const std::vector<Eigen::Vector3d>& queries, const std::vector<Eigen::Vector3d>& cloud,
       const Eigen::Vector3d& viewpoint = Eigen::Vector3d::Zero()) const;
 
+  // As Compute, with the same is_stable_plane and normal, but a query whose smallest region
+  // has too few neighbours or is not planar is returned after that region alone (valid false,
+  // the larger regions empty): they could not make it stable. Most of a scan of foliage is
+  // settled by the smallest region, at a fraction of the cost of the largest.
+  std::vector<MultiRadiusNormal> ComputeStable(
+      const std::vector<Eigen::Vector3d>& queries, const std::vector<Eigen::Vector3d>& cloud,
+      const Eigen::Vector3d& viewpoint = Eigen::Vector3d::Zero()) const;
+
   // One query against a prebuilt grid of the cloud (any cell size is correct; about the
   // largest radius is fastest). Allocates nothing.
   MultiRadiusNormal ComputeOne(const Eigen::Vector3d& query, const PointGrid& grid,
@@ -64,6 +73,11 @@ class MultiRadiusNormalEstimator {
 
  private:
   void Classify(MultiRadiusNormal* out) const;
+  // The smallest region of `query` into out->regions[0]; true if it could be stable.
+  bool SmallestRegionIsPlanar(const Eigen::Vector3d& query, const PointGrid& grid,
+                              const Eigen::Vector3d& viewpoint, MultiRadiusNormal* out) const;
+  void FillRegion(const MomentSums& sums, const Eigen::Vector3d& query,
+                  const Eigen::Vector3d& viewpoint, RadiusNormal* region) const;
 
   NormalParams params_;
   double cos_max_angle_;

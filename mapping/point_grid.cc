@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <string>
+#include <utility>
 
 #include "mapping/mapping_error.h"
 
@@ -52,19 +52,21 @@ PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell_siz
 
 void PointGrid::SortCellsByKey(std::vector<std::int32_t>* cell_of,
                                std::vector<std::int32_t>* count) {
-  std::vector<std::int32_t> by_key(cell_keys_.size());
-  std::iota(by_key.begin(), by_key.end(), 0);
+  // Keys are unique, so sorting (key, cell) pairs orders the cells; the pairs keep the keys at
+  // hand, where sorting cell numbers by cell_keys_[cell] would chase them through memory.
+  std::vector<std::pair<VoxelKey, std::int32_t>> by_key(cell_keys_.size());
+  for (std::size_t c = 0; c < by_key.size(); ++c) {
+    by_key[c] = {cell_keys_[c], static_cast<std::int32_t>(c)};
+  }
   std::sort(by_key.begin(), by_key.end(),
-            [&](std::int32_t a, std::int32_t b) { return cell_keys_[a] < cell_keys_[b]; });
+            [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::int32_t> rank(by_key.size());
-  for (std::size_t r = 0; r < by_key.size(); ++r) rank[by_key[r]] = static_cast<std::int32_t>(r);
-  std::vector<VoxelKey> keys(by_key.size());
   std::vector<std::int32_t> counts(by_key.size());
   for (std::size_t r = 0; r < by_key.size(); ++r) {
-    keys[r] = cell_keys_[by_key[r]];
-    counts[r] = (*count)[by_key[r]];
+    rank[by_key[r].second] = static_cast<std::int32_t>(r);
+    cell_keys_[r] = by_key[r].first;
+    counts[r] = (*count)[by_key[r].second];
   }
-  cell_keys_.swap(keys);
   count->swap(counts);
   for (std::int32_t& c : *cell_of) {
     if (c >= 0) c = rank[c];

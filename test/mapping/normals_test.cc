@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -81,6 +82,39 @@ TEST(NormalsTest, CornerIsUnstableNearTheEdgeAndStableFarFromIt) {
   const MultiRadiusNormal mid = est.Compute({Vector3d(0.6, 0.0, 3.0)}, cloud, viewpoint)[0];
   EXPECT_GT(std::abs(mid.regions[0].normal.y()), 0.99);
   EXPECT_GT(mid.max_angle, 10.0 * kPi / 180.0);
+}
+
+// ComputeStable settles a query on its smallest region where that region cannot be stable,
+// and otherwise gives what Compute gives: the same verdict and normal, over a room (planes),
+// a corner, a thin cylinder and a volume of scattered points (foliage).
+TEST(NormalsTest, ComputeStableGivesTheVerdictsOfCompute) {
+  std::vector<Vector3d> cloud = test::CornerPoints(6.0, 30000, 5);
+  const std::vector<Vector3d> cylinder =
+      test::CylinderPoints(Vector3d(8, 0, 0), 0.3, 3.0, 20000, 3);
+  cloud.insert(cloud.end(), cylinder.begin(), cylinder.end());
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> uni(0.0, 3.0);
+  for (int i = 0; i < 20000; ++i) cloud.emplace_back(10 + uni(rng), uni(rng), uni(rng));
+  std::vector<Vector3d> queries;
+  for (int i = 0; i < 300; ++i) {
+    queries.push_back(cloud[(i * 7919) % cloud.size()]);
+  }
+  const MultiRadiusNormalEstimator est;
+  const Vector3d viewpoint(3, 3, 3);
+  const std::vector<MultiRadiusNormal> full = est.Compute(queries, cloud, viewpoint);
+  const std::vector<MultiRadiusNormal> screened = est.ComputeStable(queries, cloud, viewpoint);
+  int stable = 0, settled_early = 0;
+  for (size_t i = 0; i < queries.size(); ++i) {
+    ASSERT_EQ(screened[i].is_stable_plane, full[i].is_stable_plane) << i;
+    stable += full[i].is_stable_plane;
+    settled_early += screened[i].regions[1].num_neighbors == 0;
+    EXPECT_EQ(screened[i].regions[0].num_neighbors, full[i].regions[0].num_neighbors);
+    if (full[i].is_stable_plane) {
+      EXPECT_EQ(screened[i].normal, full[i].normal);
+    }
+  }
+  EXPECT_GT(stable, 50);          // the walls
+  EXPECT_GT(settled_early, 100);  // the cylinder and the scattered volume
 }
 
 TEST(NormalsTest, SparseNeighbourhoodGivesNoNormal) {
