@@ -26,7 +26,7 @@ PreparedScan ScanPreparation::Prepare(double time,
     fine.voxel_size = kNormalCloudVoxel;
     fine.estimate_covariance = false;
     normals = normals_.ComputeStable(pre.points, mapping::Preprocess(pre.filtered, fine).points,
-                               Eigen::Vector3d::Zero());
+                                     Eigen::Vector3d::Zero());
   }
   const Eigen::Matrix3d R = T_imu_lidar_.linear();
   PreparedScan out;
