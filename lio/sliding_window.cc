@@ -208,10 +208,9 @@ std::unique_ptr<SlidingWindowEstimator::LidarTerms> SlidingWindowEstimator::Asso
     if (!m.searched || (p_world - m.p_world).squaredNorm() >= reuse_d2) {
       m.searched = true;
       m.p_world = p_world;
-      if (!(e.use_gicp && scan.has_covariance[i] && search.FindGicpTarget(p_world, &m.gicp))) {
-        m.gicp.valid = false;
-      }
-      if (!(want_plane && search.FindPlane(p_world, viewpoint, &m.plane))) m.plane.valid = false;
+      // Each search resets its target; one not searched for stays invalid, as it was made.
+      if (e.use_gicp && scan.has_covariance[i]) search.FindGicpTarget(p_world, &m.gicp);
+      if (want_plane) search.FindPlane(p_world, viewpoint, &m.plane);
     }
     try {
       const mapping::GicpTarget& g = m.gicp;

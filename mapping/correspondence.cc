@@ -170,9 +170,7 @@ bool CorrespondenceSearch::FitPlane(const Eigen::Vector3d& p_world, PlaneTarget*
 
 bool CorrespondenceSearch::AgreesWithVoxel(const PlaneTarget& plane) const {
   if (params_.plane_max_voxel_angle_deg <= 0.0) return true;
-  VoxelKey key;
-  if (!map_.KeyOfPoint(plane.nearest, &key)) return false;
-  const Voxel* v = map_.Find(key);
+  const Voxel* v = map_.FindPoint(plane.nearest);
   if (v == nullptr || !v->has_covariance) return false;
   return std::abs(v->normal.dot(plane.normal)) >= cos_max_voxel_angle_;
 }

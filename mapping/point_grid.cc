@@ -30,8 +30,7 @@ PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell_siz
   for (std::size_t i = 0; i < points.size(); ++i) {
     VoxelKey key;
     if (!KeyOfPoint(points[i], &key)) continue;
-    std::uint64_t h = HashKey(key) & table_mask_;
-    while (table_[h] >= 0 && cell_keys_[table_[h]] != key) h = (h + 1) & table_mask_;
+    const std::uint64_t h = Slot(key);
     if (table_[h] < 0) {
       table_[h] = num_cells();
       cell_keys_.push_back(key);
@@ -76,12 +75,12 @@ void PointGrid::SortCellsByKey(std::vector<std::int32_t>* cell_of,
   }
 }
 
-int PointGrid::FindCell(const VoxelKey& key) const {
-  for (std::uint64_t h = HashKey(key) & table_mask_;; h = (h + 1) & table_mask_) {
-    const std::int32_t c = table_[h];
-    if (c < 0) return -1;
-    if (cell_keys_[c] == key) return c;
-  }
+std::uint64_t PointGrid::Slot(const VoxelKey& key) const {
+  std::uint64_t h = HashKey(key) & table_mask_;
+  while (table_[h] >= 0 && cell_keys_[table_[h]] != key) h = (h + 1) & table_mask_;
+  return h;
 }
+
+int PointGrid::FindCell(const VoxelKey& key) const { return table_[Slot(key)]; }
 
 }  // namespace ealio::mapping

@@ -69,6 +69,8 @@ class PointGrid {
   }
 
  private:
+  // The table slot holding `key`'s cell, or the empty slot where it would go.
+  std::uint64_t Slot(const VoxelKey& key) const;
   // Renumbers the cells (keys, counts, the points' cells and the table) in key order.
   void SortCellsByKey(std::vector<std::int32_t>* cell_of, std::vector<std::int32_t>* count);
 
