@@ -23,6 +23,7 @@
 #include "io/bag_writer.h"
 #include "io/io_error.h"
 #include "lio/config.h"
+#include "lio/memory_retention.h"
 #include "lio/odometry.h"
 #include "lio/run_writer.h"
 
@@ -129,6 +130,7 @@ int main(int argc, char** argv) {
   gflags::SetUsageMessage("ealio_run --bag B --config C --out DIR [--mode full]");
   gflags::ParseCommandLineFlags(&argc, &argv, true);
   InstallSignalHandlers();
+  ealio::lio::RetainFreedMemory();  // no page faults on every scan's buffers
 
   Args args;
   try {

@@ -2,6 +2,8 @@
 find_package(benchmark REQUIRED)
 # The degeneracy benchmark times the Hessian read off real Ceres factors.
 set(EALIO_BENCH_EXTRA_degeneracy ealio::factors)
+# The odometry benchmark times its stages on simulated frames.
+set(EALIO_BENCH_EXTRA_lio ealio::sim)
 file(GLOB _benches CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cc")
 foreach(_src IN LISTS _benches)
   get_filename_component(_name ${_src} NAME_WE)

@@ -28,6 +28,7 @@
 #include "core/types.h"
 #include "io/livox_message.h"
 #include "lio/config.h"
+#include "lio/memory_retention.h"
 #include "lio/odometry.h"
 #include "sim/imu_model.h"
 #include "sim/lidar_simulator.h"
@@ -363,6 +364,7 @@ int main(int argc, char** argv) {
       "       [--out rows.csv] [--max_rss_slope_mb_per_hour X] [--max_time_slope_ms_per_hour Y]\n"
       "       [--max_quat_error Z]");
   gflags::ParseCommandLineFlags(&argc, &argv, true);
+  ealio::lio::RetainFreedMemory();  // as ealio_run does
   try {
     return Run();
   } catch (const std::exception& e) {

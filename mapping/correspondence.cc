@@ -34,16 +34,21 @@ struct Offsets27 {
 };
 const Offsets27 kNearby27;
 
-// Squared distance from p to the axis-aligned box [lo, lo + size]^3.
-double SquaredDistanceToBox(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, double size) {
-  double d2 = 0.0;
+// The squared distances from p, along each axis, to the slabs of the three layers of voxels
+// around its own (offsets -1, 0, +1): the distance to a neighbour voxel's box is the sum of
+// its three slab terms, 9 evaluations for the 27 boxes instead of 81.
+std::array<std::array<double, 3>, 3> SlabDistances(const Eigen::Vector3d& p, const VoxelKey& key,
+                                                   double size) {
+  const int own[3] = {key.x, key.y, key.z};
+  std::array<std::array<double, 3>, 3> dd;
   for (int i = 0; i < 3; ++i) {
-    const double below = lo(i) - p(i);
-    const double above = p(i) - (lo(i) + size);
-    const double d = std::max({below, above, 0.0});
-    d2 += d * d;
+    for (int o = -1; o <= 1; ++o) {
+      const double lo = (own[i] + o) * size;
+      const double d = std::max({lo - p(i), p(i) - (lo + size), 0.0});
+      dd[i][o + 1] = d * d;
+    }
   }
-  return d2;
+  return dd;
 }
 
 // Orients n so that its largest-magnitude component is positive (a deterministic choice
@@ -114,18 +119,24 @@ int CorrespondenceSearch::FindNearest(const Eigen::Vector3d& p_world, int k, dou
   }
   VoxelKey key;
   if (!map_.KeyOfPoint(p_world, &key)) return 0;
+  const auto dd = SlabDistances(p_world, key, size);
   int found = 0;
   double worst = radius * radius;  // the k-th best once k are found, else the radius
   for (const auto& d : kNearby27.d) {
-    const VoxelKey nk = key.Offset(d[0], d[1], d[2]);
-    const Eigen::Vector3d lo(nk.x * size, nk.y * size, nk.z * size);
-    if (SquaredDistanceToBox(p_world, lo, size) > worst) continue;
-    const Voxel* v = map_.Find(nk);
+    if (dd[0][d[0] + 1] + dd[1][d[1] + 1] + dd[2][d[2] + 1] > worst) continue;
+    map_.PrefetchBucket(key.Offset(d[0], d[1], d[2]));
+  }
+  for (const auto& d : kNearby27.d) {
+    if (dd[0][d[0] + 1] + dd[1][d[1] + 1] + dd[2][d[2] + 1] > worst) continue;
+    const Voxel* v = map_.Find(key.Offset(d[0], d[1], d[2]));
     if (v == nullptr) continue;
+    // Distances from the stored offsets, relative to the voxel's centre: most points are
+    // rejected, and only the kept ones are turned into world points.
+    const Eigen::Vector3d rel = p_world - v->center;
     for (int i = 0; i < v->num_points; ++i) {
-      const Eigen::Vector3d q = v->Point(i);
-      const double d2 = (q - p_world).squaredNorm();
+      const double d2 = (v->offsets[i].cast<double>() - rel).squaredNorm();
       if (d2 > worst || (found == k && d2 == worst)) continue;
+      const Eigen::Vector3d q = v->Point(i);
       // Insertion into the sorted arrays (ties keep the earlier point: deterministic).
       int j = std::min(found, k - 1);
       while (j > 0 && (*d2s)[j - 1] > d2) {

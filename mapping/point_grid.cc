@@ -8,6 +8,41 @@
 #include "mapping/mapping_error.h"
 
 namespace ealio::mapping {
+namespace {
+
+// Keys as integers of the same order (x, then y, then z), so that sorting compares integers:
+// each coordinate relative to the smallest of the set, in 21 bits. Valid() is false when the
+// set spans 2^21 cells or more along an axis.
+class KeyPacker {
+ public:
+  explicit KeyPacker(const std::vector<VoxelKey>& keys) {
+    if (keys.empty()) return;
+    lo_ = keys[0];
+    VoxelKey hi = keys[0];
+    for (const VoxelKey& k : keys) {
+      lo_ = {std::min(lo_.x, k.x), std::min(lo_.y, k.y), std::min(lo_.z, k.z)};
+      hi = {std::max(hi.x, k.x), std::max(hi.y, k.y), std::max(hi.z, k.z)};
+    }
+    valid_ = Fits(lo_.x, hi.x) && Fits(lo_.y, hi.y) && Fits(lo_.z, hi.z);
+  }
+  bool Valid() const { return valid_; }
+  std::uint64_t Pack(const VoxelKey& k) const {
+    return (Offset(k.x, lo_.x) << (2 * kBits)) | (Offset(k.y, lo_.y) << kBits) | Offset(k.z, lo_.z);
+  }
+
+ private:
+  static constexpr int kBits = 21;
+  static bool Fits(std::int32_t lo, std::int32_t hi) {
+    return std::int64_t{hi} - lo < (std::int64_t{1} << kBits);
+  }
+  static std::uint64_t Offset(std::int32_t v, std::int32_t lo) {
+    return static_cast<std::uint64_t>(std::int64_t{v} - lo);
+  }
+  VoxelKey lo_;
+  bool valid_ = true;
+};
+
+}  // namespace
 
 PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell_size)
     : points_(&points), cell_size_(cell_size) {
@@ -51,21 +86,16 @@ PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell_siz
 
 void PointGrid::SortCellsByKey(std::vector<std::int32_t>* cell_of,
                                std::vector<std::int32_t>* count) {
-  // Keys are unique, so sorting (key, cell) pairs orders the cells; the pairs keep the keys at
-  // hand, where sorting cell numbers by cell_keys_[cell] would chase them through memory.
-  std::vector<std::pair<VoxelKey, std::int32_t>> by_key(cell_keys_.size());
-  for (std::size_t c = 0; c < by_key.size(); ++c) {
-    by_key[c] = {cell_keys_[c], static_cast<std::int32_t>(c)};
-  }
-  std::sort(by_key.begin(), by_key.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  const std::vector<std::int32_t> by_key = CellsInKeyOrder();
   std::vector<std::int32_t> rank(by_key.size());
   std::vector<std::int32_t> counts(by_key.size());
+  std::vector<VoxelKey> keys(by_key.size());
   for (std::size_t r = 0; r < by_key.size(); ++r) {
-    rank[by_key[r].second] = static_cast<std::int32_t>(r);
-    cell_keys_[r] = by_key[r].first;
-    counts[r] = (*count)[by_key[r].second];
+    rank[by_key[r]] = static_cast<std::int32_t>(r);
+    keys[r] = cell_keys_[by_key[r]];
+    counts[r] = (*count)[by_key[r]];
   }
+  cell_keys_.swap(keys);
   count->swap(counts);
   for (std::int32_t& c : *cell_of) {
     if (c >= 0) c = rank[c];
@@ -73,6 +103,27 @@ void PointGrid::SortCellsByKey(std::vector<std::int32_t>* cell_of,
   for (std::int32_t& c : table_) {
     if (c >= 0) c = rank[c];
   }
+}
+
+std::vector<std::int32_t> PointGrid::CellsInKeyOrder() const {
+  const std::size_t n = cell_keys_.size();
+  std::vector<std::int32_t> order(n);
+  const KeyPacker packer(cell_keys_);
+  if (!packer.Valid()) {  // slower (the keys are chased through memory), for huge spans only
+    for (std::size_t c = 0; c < n; ++c) order[c] = static_cast<std::int32_t>(c);
+    std::sort(order.begin(), order.end(),
+              [this](std::int32_t a, std::int32_t b) { return cell_keys_[a] < cell_keys_[b]; });
+    return order;
+  }
+  // Keys are unique, so sorting by the packed key alone orders the cells.
+  std::vector<std::pair<std::uint64_t, std::int32_t>> packed(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    packed[c] = {packer.Pack(cell_keys_[c]), static_cast<std::int32_t>(c)};
+  }
+  std::sort(packed.begin(), packed.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t r = 0; r < n; ++r) order[r] = packed[r].second;
+  return order;
 }
 
 std::uint64_t PointGrid::Slot(const VoxelKey& key) const {

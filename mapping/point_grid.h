@@ -37,16 +37,16 @@ class PointGrid {
   // point within cell_size of p at least.
   template <typename F>
   void ForEachNeighbor(const Eigen::Vector3d& p, F&& f) const {
+    ForEachNeighborCell(p, [&](int cell) { ForEachPointOf(cell, f); });
+  }
+  // Calls f(cell) for every occupied cell of that block, in key order.
+  template <typename F>
+  void ForEachNeighborCell(const Eigen::Vector3d& p, F&& f) const {
     VoxelKey key;
     if (!KeyOfPoint(p, &key)) return;
     for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const int cell = FindCell(key.Offset(dx, dy, dz));
-          if (cell < 0) continue;
-          for (const std::int32_t* it = cell_begin(cell); it != cell_end(cell); ++it) f(*it);
-        }
-      }
+      for (int dy = -1; dy <= 1; ++dy)
+        ForEachCellInColumn(key.x + dx, key.y + dy, key.z - 1, key.z + 1, f);
     }
   }
 
@@ -59,20 +59,36 @@ class PointGrid {
     if (!KeyOfPoint(p - d, &lo) || !KeyOfPoint(p + d, &hi)) return;
     for (int x = lo.x; x <= hi.x; ++x) {
       for (int y = lo.y; y <= hi.y; ++y) {
-        for (int z = lo.z; z <= hi.z; ++z) {
-          const int cell = FindCell({x, y, z});
-          if (cell < 0) continue;
-          for (const std::int32_t* it = cell_begin(cell); it != cell_end(cell); ++it) f(*it);
-        }
+        ForEachCellInColumn(x, y, lo.z, hi.z, [&](int cell) { ForEachPointOf(cell, f); });
       }
     }
   }
 
  private:
+  template <typename F>
+  void ForEachPointOf(int cell, F&& f) const {
+    for (const std::int32_t* it = cell_begin(cell); it != cell_end(cell); ++it) f(*it);
+  }
+  // Calls f(cell) for the occupied cells (x, y, z0..z1), ascending z. Cells are in key order,
+  // so once the column's first occupied cell is found the others follow it directly: one
+  // table look-up per column instead of one per cell, most of the time.
+  template <typename F>
+  void ForEachCellInColumn(int x, int y, int z0, int z1, F&& f) const {
+    int cell = -1;
+    for (int z = z0; z <= z1 && cell < 0; ++z) cell = FindCell({x, y, z});
+    if (cell < 0) return;
+    for (const int n = num_cells(); cell < n; ++cell) {
+      const VoxelKey& k = cell_keys_[cell];
+      if (k.x != x || k.y != y || k.z > z1) break;
+      f(cell);
+    }
+  }
   // The table slot holding `key`'s cell, or the empty slot where it would go.
   std::uint64_t Slot(const VoxelKey& key) const;
   // Renumbers the cells (keys, counts, the points' cells and the table) in key order.
   void SortCellsByKey(std::vector<std::int32_t>* cell_of, std::vector<std::int32_t>* count);
+  // The cells, ordered by key.
+  std::vector<std::int32_t> CellsInKeyOrder() const;
 
   const std::vector<Eigen::Vector3d>* points_;
   double cell_size_;

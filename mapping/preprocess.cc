@@ -44,12 +44,23 @@ std::vector<Eigen::Vector3d> Filter(const std::vector<Eigen::Vector3d>& in,
   return out;
 }
 
+// The mean of a cell's points, summed relative to its first point (as MomentSums::Mean, without
+// the second moments a centroid does not need).
+Eigen::Vector3d CellMean(const PointGrid& grid, int c) {
+  const Eigen::Vector3d anchor = grid.point(*grid.cell_begin(c));
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const std::int32_t* it = grid.cell_begin(c); it != grid.cell_end(c); ++it) {
+    sum += grid.point(*it) - anchor;
+  }
+  return anchor + sum / grid.cell_count(c);
+}
+
 // VSCE for centroid `c`: the covariance of the centroids of the 3x3x3 block around its cell.
-// Cell c of `grid` holds exactly centroid c (the grid is built over the centroids).
+// Centroid c is the mean of the points of cell c of `grid`.
 void EstimateCovariance(const PointGrid& grid, int c, const PreprocessParams& params,
                         PreprocessedScan* scan) {
   MomentSums sums(scan->points[c]);
-  grid.ForEachNeighbor(scan->points[c], [&](std::int32_t j) { sums.Add(scan->points[j]); });
+  grid.ForEachNeighborCell(scan->points[c], [&](int j) { sums.Add(scan->points[j]); });
   const int n = sums.count();
   if (n < params.min_neighbors) return;
   const Eigen::Matrix3d cov = sums.Covariance() * (static_cast<double>(n) / (n - 1));
@@ -73,13 +84,7 @@ PreprocessedScan Preprocess(const std::vector<Eigen::Vector3d>& points_sensor,
   // Centroids of the occupied cells, in the grid's key order.
   const PointGrid raw_grid(scan.filtered, params.voxel_size);
   scan.points.resize(raw_grid.num_cells());
-  for (int c = 0; c < raw_grid.num_cells(); ++c) {
-    MomentSums sums(raw_grid.point(*raw_grid.cell_begin(c)));
-    for (const std::int32_t* it = raw_grid.cell_begin(c); it != raw_grid.cell_end(c); ++it) {
-      sums.Add(raw_grid.point(*it));
-    }
-    scan.points[c] = sums.Mean();
-  }
+  for (int c = 0; c < raw_grid.num_cells(); ++c) scan.points[c] = CellMean(raw_grid, c);
   scan.stats.downsampled = static_cast<int>(scan.points.size());
 
   const std::size_t m = scan.points.size();
@@ -87,10 +92,11 @@ PreprocessedScan Preprocess(const std::vector<Eigen::Vector3d>& points_sensor,
   scan.covariances.assign(m, Eigen::Matrix3d::Identity());
   scan.regularized_covariances.assign(m, Eigen::Matrix3d::Identity());
   if (params.estimate_covariance) {
-    // A centroid lies in its own cell, so this grid has the same cells as raw_grid.
-    const PointGrid centroid_grid(scan.points, params.voxel_size);
+    // The neighbours are found through the cells of the raw points, each the home of one
+    // centroid: no grid over the centroids (whose rounding could even move one into the
+    // next cell) is needed.
     for (std::size_t c = 0; c < m; ++c) {
-      EstimateCovariance(centroid_grid, static_cast<int>(c), params, &scan);
+      EstimateCovariance(raw_grid, static_cast<int>(c), params, &scan);
     }
   }
   return scan;

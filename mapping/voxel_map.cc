@@ -40,6 +40,8 @@ VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
   voxels_.resize(params_.capacity);
   point_pool_.resize(static_cast<std::size_t>(params_.capacity) * params_.max_points_per_voxel);
   buckets_.assign(params_.num_buckets, -1);
+  const auto n = static_cast<std::uint64_t>(params_.num_buckets);
+  if ((n & (n - 1)) == 0) bucket_mask_ = n - 1;
   lru_prev_.assign(params_.capacity, -1);
   lru_next_.assign(params_.capacity, -1);
   for (int i = 0; i < params_.capacity; ++i) {

@@ -124,5 +124,60 @@ TEST(PointGridTest, NeighbourhoodHoldsEveryPointWithinOneCell) {
   EXPECT_THROW(PointGrid(pts, 0.0), MappingError);
 }
 
+// Keys spanning more than 2^21 cells along an axis cannot be packed for the sort: the grid
+// falls back to comparing keys and must still hold its cells in key order.
+TEST(PointGridTest, CellsAreInKeyOrderOverAnyExtent) {
+  for (const double far : {10.0, 1e7}) {
+    std::vector<Vector3d> pts;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> uni(-far, far);
+    for (int i = 0; i < 500; ++i) pts.emplace_back(uni(rng), uni(rng) * 1e-3, uni(rng));
+    const PointGrid grid(pts, 1.0);
+    int total = 0;
+    for (int c = 0; c < grid.num_cells(); ++c) {
+      total += grid.cell_count(c);
+      EXPECT_EQ(grid.FindCell(grid.cell_key(c)), c);
+      if (c > 0) {
+        EXPECT_TRUE(grid.cell_key(c - 1) < grid.cell_key(c)) << far << " " << c;
+      }
+      for (const std::int32_t* it = grid.cell_begin(c); it != grid.cell_end(c); ++it) {
+        VoxelKey k;
+        ASSERT_TRUE(grid.KeyOfPoint(pts[*it], &k));
+        EXPECT_EQ(k, grid.cell_key(c));
+      }
+    }
+    EXPECT_EQ(total, 500);
+  }
+}
+
+// The neighbour cells come in key order, whichever cells of a column are empty (the walk
+// along a column starts at its first occupied cell).
+TEST(PointGridTest, NeighbourCellsAreEveryOccupiedCellOfTheBlockInKeyOrder) {
+  std::vector<Vector3d> pts;
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> cell(-3, 3);
+  for (int i = 0; i < 120; ++i) {
+    pts.emplace_back(cell(rng) + 0.5, cell(rng) + 0.5, cell(rng) + 0.5);
+  }
+  const PointGrid grid(pts, 1.0);
+  for (int x = -3; x <= 3; ++x) {
+    for (int y = -3; y <= 3; ++y) {
+      for (int z = -3; z <= 3; ++z) {
+        std::vector<int> got;
+        grid.ForEachNeighborCell(Vector3d(x + 0.5, y + 0.5, z + 0.5),
+                                 [&got](int c) { got.push_back(c); });
+        std::vector<int> want;
+        for (int c = 0; c < grid.num_cells(); ++c) {
+          const VoxelKey& k = grid.cell_key(c);
+          if (std::abs(k.x - x) <= 1 && std::abs(k.y - y) <= 1 && std::abs(k.z - z) <= 1) {
+            want.push_back(c);
+          }
+        }
+        EXPECT_EQ(got, want) << x << " " << y << " " << z;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ealio::mapping
