@@ -12,10 +12,23 @@
 namespace ealio::lio {
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitizerAllocator = true;  // ASan's allocator ignores mallopt
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitizerAllocator = true;
+#else
+constexpr bool kSanitizerAllocator = false;
+#endif
+#else
+constexpr bool kSanitizerAllocator = false;
+#endif
+
 #if defined(__GLIBC__)
 // After RetainFreedMemory, a freed block of a few megabytes (a scan's buffers) stays with the
 // allocator, where by default glibc would have unmapped it.
 TEST(MemoryRetention, FreedScanSizedBlocksStayMapped) {
+  if (kSanitizerAllocator) GTEST_SKIP() << "the sanitizer's allocator replaces glibc's";
   ASSERT_TRUE(RetainFreedMemory());
   constexpr std::size_t kBytes = 4u << 20;
   void* block = std::malloc(kBytes);
