@@ -1,6 +1,8 @@
 #include "lio/undistort.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace ealio::lio {
 
@@ -16,6 +18,23 @@ ImuPropagation::ImuPropagation(const NavState& start, const std::vector<ImuSampl
   }
   end_ = preintegration_.Predict(start);
   end_.time = t_end;
+  for (std::size_t k = 0; k + 1 < poses_.size(); ++k) {
+    steps_.push_back(MakeSlerpStep(poses_[k].q, poses_[k + 1].q));
+  }
+}
+
+ImuPropagation::SlerpStep ImuPropagation::MakeSlerpStep(const Eigen::Quaterniond& a,
+                                                        const Eigen::Quaterniond& b) {
+  SlerpStep s;
+  const double d = a.dot(b);
+  const double abs_d = std::abs(d);
+  s.flip = d < 0.0;
+  s.linear = abs_d >= 1.0 - std::numeric_limits<double>::epsilon();
+  if (!s.linear) {
+    s.theta = std::acos(abs_d);
+    s.sin_theta = std::sin(s.theta);
+  }
+  return s;
 }
 
 Eigen::Isometry3d ImuPropagation::PoseAt(double t) const {
@@ -31,7 +50,17 @@ Eigen::Isometry3d ImuPropagation::PoseAt(double t) const {
   const Stamped& b = *it;
   const Stamped& a = *(it - 1);
   const double u = b.time > a.time ? (t - a.time) / (b.time - a.time) : 0.0;
-  T.linear() = a.q.slerp(u, b.q).toRotationMatrix();
+  // Eigen's slerp(u), with the step's acos and sin taken once: most of the cost of a pose,
+  // and undistortion asks for thousands of poses per scan.
+  const SlerpStep& s = steps_[static_cast<std::size_t>(it - poses_.begin()) - 1];
+  double scale0 = 1.0 - u;
+  double scale1 = u;
+  if (!s.linear) {
+    scale0 = std::sin((1.0 - u) * s.theta) / s.sin_theta;
+    scale1 = std::sin(u * s.theta) / s.sin_theta;
+  }
+  if (s.flip) scale1 = -scale1;
+  T.linear() = Eigen::Quaterniond(scale0 * a.q.coeffs() + scale1 * b.q.coeffs()).toRotationMatrix();
   T.translation() = a.p + u * (b.p - a.p);
   return T;
 }

@@ -32,8 +32,18 @@ class ImuPropagation {
     Eigen::Quaterniond q;
     Eigen::Vector3d p;
   };
+  // The parts of the slerp from pose k to pose k + 1 that do not depend on the time, computed
+  // once per step as Eigen's slerp computes them, so PoseAt gives its very result.
+  struct SlerpStep {
+    bool linear = true;  // the rotations (nearly) coincide: interpolate linearly
+    bool flip = false;   // the quaternions lie on opposite hemispheres
+    double theta = 0.0;  // half the angle between the rotations
+    double sin_theta = 0.0;
+  };
+  static SlerpStep MakeSlerpStep(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
   Preintegration preintegration_;
   std::vector<Stamped> poses_;
+  std::vector<SlerpStep> steps_;  // steps_[k]: from poses_[k] to poses_[k + 1]
   NavState end_;
 };
 

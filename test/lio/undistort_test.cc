@@ -70,6 +70,26 @@ TEST(Undistort, SpinningScanOfAWallIsFlatAfterUndistortion) {
   EXPECT_GT(MaxWallError(raw, T_world_lidar_end), 0.3);
 }
 
+// Between two integration steps (400 Hz) the rotation is the slerp of the steps' rotations,
+// for a slow turn and for one fast enough that each step turns 0.75 degrees; a still platform
+// takes the linear branch and must not divide by a zero sine.
+TEST(Undistort, PoseAtSlerpsBetweenIntegrationSteps) {
+  for (const double rate : {0.0, 0.3, 5.0}) {
+    const ImuPropagation motion(NavState(), SpinningImu(rate, 0.2), 0.1, ImuNoiseParams());
+    for (int k = 0; k < 40; ++k) {
+      const double ta = k / 400.0, tb = (k + 1) / 400.0;
+      const Eigen::Quaterniond qa(motion.PoseAt(ta).linear());
+      const Eigen::Quaterniond qb(motion.PoseAt(tb).linear());
+      for (const double u : {0.1, 0.5, 0.9}) {
+        const Eigen::Isometry3d T = motion.PoseAt(ta + u * (tb - ta));
+        ASSERT_TRUE(T.linear().allFinite()) << rate;
+        EXPECT_LT((T.linear() - qa.slerp(u, qb).toRotationMatrix()).norm(), 1e-12)
+            << rate << " " << k << " " << u;
+      }
+    }
+  }
+}
+
 TEST(Undistort, PoseAtClampsOutsideTheInterval) {
   NavState start;
   start.p_world_imu = Eigen::Vector3d(1, 2, 3);
