@@ -128,15 +128,17 @@ int CorrespondenceSearch::FindNearest(const Eigen::Vector3d& p_world, int k, dou
   }
   for (const auto& d : kNearby27.d) {
     if (dd[0][d[0] + 1] + dd[1][d[1] + 1] + dd[2][d[2] + 1] > worst) continue;
-    const Voxel* v = map_.Find(key.Offset(d[0], d[1], d[2]));
-    if (v == nullptr) continue;
+    const VoxelKey nk = key.Offset(d[0], d[1], d[2]);
+    const VoxelMap::Points v = map_.FindPoints(nk);
+    if (v.count == 0) continue;
     // Distances from the stored offsets, relative to the voxel's centre: most points are
     // rejected, and only the kept ones are turned into world points.
-    const Eigen::Vector3d rel = p_world - v->center;
-    for (int i = 0; i < v->num_points; ++i) {
-      const double d2 = (v->offsets[i].cast<double>() - rel).squaredNorm();
+    const Eigen::Vector3d center = VoxelCenter(nk, size);
+    const Eigen::Vector3d rel = p_world - center;
+    for (int i = 0; i < v.count; ++i) {
+      const double d2 = (v.offsets[i].cast<double>() - rel).squaredNorm();
       if (d2 > worst || (found == k && d2 == worst)) continue;
-      const Eigen::Vector3d q = v->Point(i);
+      const Eigen::Vector3d q = center + v.offsets[i].cast<double>();
       // Insertion into the sorted arrays (ties keep the earlier point: deterministic).
       int j = std::min(found, k - 1);
       while (j > 0 && (*d2s)[j - 1] > d2) {

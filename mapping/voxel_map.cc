@@ -44,6 +44,8 @@ VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
   if ((n & (n - 1)) == 0) bucket_mask_ = n - 1;
   lru_prev_.assign(params_.capacity, -1);
   lru_next_.assign(params_.capacity, -1);
+  slot_keys_.resize(params_.capacity);
+  slot_counts_.assign(params_.capacity, 0);
   for (int i = 0; i < params_.capacity; ++i) {
     voxels_[i].offsets =
         point_pool_.data() + static_cast<std::size_t>(i) * params_.max_points_per_voxel;
@@ -152,6 +154,8 @@ void VoxelMap::ResetVoxel(int slot, const VoxelKey& key) {
   v.key = key;
   v.center = VoxelCenter(key, params_.voxel_size);
   v.num_points = 0;
+  slot_keys_[slot] = key;
+  slot_counts_[slot] = 0;
   v.mean.setZero();
   v.scatter.setZero();
   v.has_covariance = false;
@@ -180,6 +184,7 @@ void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::
     v.scatter += delta * (p - v.mean).transpose();
   }
   stats->points_added += v.num_points - before;
+  slot_counts_[slot] = v.num_points;
   if (v.num_points != before && v.num_points >= params_.min_points_for_covariance) {
     UpdateShape(&v);
   }
@@ -222,6 +227,7 @@ std::size_t VoxelMap::MemoryBytes() const {
          point_pool_.capacity() * sizeof(Eigen::Vector3f) +
          buckets_.capacity() * sizeof(std::int32_t) +
          (lru_prev_.capacity() + lru_next_.capacity()) * sizeof(std::int32_t) +
+         slot_keys_.capacity() * sizeof(VoxelKey) + slot_counts_.capacity() * sizeof(std::int32_t) +
          scratch_.capacity() * sizeof(scratch_[0]);
 }
 

@@ -86,6 +86,19 @@ class VoxelMap {
 
   // The voxel with this key, or nullptr. O(1), no allocation.
   const Voxel* Find(const VoxelKey& key) const;
+  // The stored points of the voxel with this key (none if there is no such voxel), read from
+  // compact per-slot arrays: a neighbour search touches the bucket, the key and the points,
+  // not the voxel's record.
+  struct Points {
+    const Eigen::Vector3f* offsets = nullptr;  // from the voxel's centre
+    int count = 0;
+  };
+  Points FindPoints(const VoxelKey& key) const {
+    const std::int32_t slot = buckets_[BucketIndex(key)];
+    if (slot < 0 || slot_keys_[slot] != key) return {};
+    return {point_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel,
+            slot_counts_[slot]};
+  }
   const Voxel* FindPoint(const Eigen::Vector3d& p_world) const;
   bool KeyOfPoint(const Eigen::Vector3d& p_world, VoxelKey* key) const {
     return KeyOf(p_world, inv_voxel_size_, key);
@@ -132,6 +145,8 @@ class VoxelMap {
   std::vector<Voxel> voxels_;                      // the pool, `capacity` entries
   std::vector<Eigen::Vector3f> point_pool_;        // capacity * max_points offsets
   std::vector<std::int32_t> buckets_;              // slot index or -1
+  std::vector<VoxelKey> slot_keys_;                // voxels_[slot].key
+  std::vector<std::int32_t> slot_counts_;          // voxels_[slot].num_points
   std::uint64_t bucket_mask_ = 0;                  // buckets_.size() - 1 if a power of two
   std::vector<std::int32_t> lru_prev_, lru_next_;  // towards the most / least recent
   std::int32_t lru_head_ = -1;                     // most recently used

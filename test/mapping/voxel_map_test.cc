@@ -194,6 +194,36 @@ TEST(VoxelMapTest, EvictsTheLeastRecentlyUsedVoxelWhenFull) {
   EXPECT_NE(map.Find(k[0]), nullptr);
 }
 
+// FindPoints reads the compact per-slot copies of the keys and counts: through collisions,
+// evictions, capped voxels and a non-power-of-two bucket count they must stay those of Find.
+TEST(VoxelMapTest, FindPointsAgreesWithFindThroughReplacementAndEviction) {
+  for (const int buckets : {64, 97}) {
+    VoxelMapParams params = SmallParams(/*capacity=*/40, buckets);
+    params.max_points_per_voxel = 6;
+    VoxelMap map(params);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> uni(-3.0, 3.0);
+    for (int scan = 0; scan < 30; ++scan) {
+      std::vector<Vector3d> pts;
+      for (int i = 0; i < 60; ++i) pts.emplace_back(uni(rng), uni(rng), uni(rng) * 0.3);
+      map.Insert(pts);
+      for (int x = -7; x <= 7; ++x) {
+        for (int y = -7; y <= 7; ++y) {
+          for (int z = -2; z <= 2; ++z) {
+            const VoxelKey key{x, y, z};
+            const Voxel* v = map.Find(key);
+            const VoxelMap::Points p = map.FindPoints(key);
+            ASSERT_EQ(p.count, v == nullptr ? 0 : v->num_points) << buckets << " " << scan;
+            if (v != nullptr) {
+              EXPECT_EQ(p.offsets, v->offsets);
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(VoxelMapTest, MemoryStaysFlatWhileNewVoxelsStreamThroughAFullMap) {
   VoxelMap map(SmallParams(/*capacity=*/100, /*buckets=*/1 << 12));
   std::vector<Vector3d> scan;
