@@ -127,37 +127,38 @@ SearchFixture& Search(const std::string& scene) {
   return *f;
 }
 
-void BM_PlaneSearch(benchmark::State& state, const std::string& scene) {
+// Times `find(search, q)` (true when a target was found) over the query frame's points.
+template <typename Find>
+void TimeSearches(benchmark::State& state, const std::string& scene, Find find) {
   SearchFixture& f = Search(scene);
   const ealio::mapping::CorrespondenceSearch search(f.map, Params().correspondence);
   int found = 0;
   for (auto _ : state) {
     found = 0;
-    for (const Vector3d& q : f.queries) {
-      ealio::mapping::PlaneTarget t;
-      found += search.FindPlane(q, Vector3d::Zero(), &t);
-      benchmark::DoNotOptimize(t);
-    }
+    for (const Vector3d& q : f.queries) found += find(search, q);
   }
   state.counters["queries"] = static_cast<double>(f.queries.size());
   state.counters["found"] = found;
+}
+
+void BM_PlaneSearch(benchmark::State& state, const std::string& scene) {
+  TimeSearches(state, scene, [](const ealio::mapping::CorrespondenceSearch& s, const Vector3d& q) {
+    ealio::mapping::PlaneTarget t;
+    const bool ok = s.FindPlane(q, Vector3d::Zero(), &t);
+    benchmark::DoNotOptimize(t);
+    return ok;
+  });
 }
 BENCHMARK_CAPTURE(BM_PlaneSearch, garden, std::string("garden"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PlaneSearch, trail, std::string("trail"))->Unit(benchmark::kMillisecond);
 
 void BM_GicpSearch(benchmark::State& state, const std::string& scene) {
-  SearchFixture& f = Search(scene);
-  const ealio::mapping::CorrespondenceSearch search(f.map, Params().correspondence);
-  int found = 0;
-  for (auto _ : state) {
-    found = 0;
-    for (const Vector3d& q : f.queries) {
-      ealio::mapping::GicpTarget t;
-      found += search.FindGicpTarget(q, &t);
-      benchmark::DoNotOptimize(t);
-    }
-  }
-  state.counters["found"] = found;
+  TimeSearches(state, scene, [](const ealio::mapping::CorrespondenceSearch& s, const Vector3d& q) {
+    ealio::mapping::GicpTarget t;
+    const bool ok = s.FindGicpTarget(q, &t);
+    benchmark::DoNotOptimize(t);
+    return ok;
+  });
 }
 BENCHMARK_CAPTURE(BM_GicpSearch, garden, std::string("garden"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_GicpSearch, trail, std::string("trail"))->Unit(benchmark::kMillisecond);
