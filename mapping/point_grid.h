@@ -45,8 +45,9 @@ class PointGrid {
     VoxelKey key;
     if (!KeyOfPoint(p, &key)) return;
     for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy)
+      for (int dy = -1; dy <= 1; ++dy) {
         ForEachCellInColumn(key.x + dx, key.y + dy, key.z - 1, key.z + 1, f);
+      }
     }
   }
 
