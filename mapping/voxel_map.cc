@@ -98,7 +98,9 @@ InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
     return a.first != b.first ? a.first < b.first : a.second < b.second;
   });
   const int n = static_cast<int>(scratch_.size());
+  constexpr int kPrefetchAhead = 32;  // points: a few voxels ahead
   for (int begin = 0, end = 0; begin < n; begin = end) {
+    if (begin + kPrefetchAhead < n) PrefetchBucket(scratch_[begin + kPrefetchAhead].first);
     const VoxelKey key = scratch_[begin].first;
     for (end = begin + 1; end < n && scratch_[end].first == key;) ++end;
     const std::size_t bucket = BucketIndex(key);
