@@ -120,14 +120,18 @@ int CorrespondenceSearch::FindNearest(const Eigen::Vector3d& p_world, int k, dou
   VoxelKey key;
   if (!map_.KeyOfPoint(p_world, &key)) return 0;
   const auto dd = SlabDistances(p_world, key, size);
+  const auto box_d2 = [&dd](const std::array<int, 3>& d) {
+    return dd[0][d[0] + 1] + dd[1][d[1] + 1] + dd[2][d[2] + 1];
+  };
   int found = 0;
   double worst = radius * radius;  // the k-th best once k are found, else the radius
+  // The buckets of every voxel within the radius are requested first, so that their cache
+  // misses overlap; the search then skips those the shrinking k-th distance rules out.
   for (const auto& d : kNearby27.d) {
-    if (dd[0][d[0] + 1] + dd[1][d[1] + 1] + dd[2][d[2] + 1] > worst) continue;
-    map_.PrefetchBucket(key.Offset(d[0], d[1], d[2]));
+    if (box_d2(d) <= worst) map_.PrefetchBucket(key.Offset(d[0], d[1], d[2]));
   }
   for (const auto& d : kNearby27.d) {
-    if (dd[0][d[0] + 1] + dd[1][d[1] + 1] + dd[2][d[2] + 1] > worst) continue;
+    if (box_d2(d) > worst) continue;
     const VoxelKey nk = key.Offset(d[0], d[1], d[2]);
     const VoxelMap::Points v = map_.FindPoints(nk);
     if (v.count == 0) continue;

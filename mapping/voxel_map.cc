@@ -47,8 +47,7 @@ VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
   slot_keys_.resize(params_.capacity);
   slot_counts_.assign(params_.capacity, 0);
   for (int i = 0; i < params_.capacity; ++i) {
-    voxels_[i].offsets =
-        point_pool_.data() + static_cast<std::size_t>(i) * params_.max_points_per_voxel;
+    voxels_[i].offsets = PointsOf(i);
     voxels_[i].max_points = params_.max_points_per_voxel;
   }
 }
@@ -62,9 +61,8 @@ void VoxelMap::Clear() {
 }
 
 const Voxel* VoxelMap::Find(const VoxelKey& key) const {
-  const std::int32_t slot = buckets_[BucketIndex(key)];
-  if (slot < 0 || voxels_[slot].key != key) return nullptr;
-  return &voxels_[slot];
+  const std::int32_t slot = SlotOf(key);
+  return slot < 0 ? nullptr : &voxels_[slot];
 }
 
 const Voxel* VoxelMap::FindPoint(const Eigen::Vector3d& p_world) const {
@@ -105,7 +103,7 @@ InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
     for (end = begin + 1; end < n && scratch_[end].first == key;) ++end;
     const std::size_t bucket = BucketIndex(key);
     const std::int32_t occupant = buckets_[bucket];
-    const bool exists = occupant >= 0 && voxels_[occupant].key == key;
+    const bool exists = occupant >= 0 && slot_keys_[occupant] == key;
     const VoxelDecision decision = decide(exists ? &voxels_[occupant] : nullptr);
     if (decision.action == VoxelDecision::Action::kRefuse) {
       ++stats.refused;
@@ -170,7 +168,7 @@ void VoxelMap::ResetVoxel(int slot, const VoxelKey& key) {
 void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::Vector3d>& points,
                          InsertStats* stats) {
   Voxel& v = voxels_[slot];
-  Eigen::Vector3f* offsets = point_pool_.data() + static_cast<std::size_t>(slot) * v.max_points;
+  Eigen::Vector3f* offsets = PointsOf(slot);
   const int before = v.num_points;
   for (int j = begin; j < end; ++j) {
     if (v.full()) {

@@ -94,10 +94,9 @@ class VoxelMap {
     int count = 0;
   };
   Points FindPoints(const VoxelKey& key) const {
-    const std::int32_t slot = buckets_[BucketIndex(key)];
-    if (slot < 0 || slot_keys_[slot] != key) return {};
-    return {point_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel,
-            slot_counts_[slot]};
+    const std::int32_t slot = SlotOf(key);
+    if (slot < 0) return {};
+    return {PointsOf(slot), slot_counts_[slot]};
   }
   const Voxel* FindPoint(const Eigen::Vector3d& p_world) const;
   bool KeyOfPoint(const Eigen::Vector3d& p_world, VoxelKey* key) const {
@@ -132,6 +131,18 @@ class VoxelMap {
   std::size_t MemoryBytes() const;
 
  private:
+  // The slot of the voxel with this key, or -1 (checked against the compact key copies).
+  std::int32_t SlotOf(const VoxelKey& key) const {
+    const std::int32_t slot = buckets_[BucketIndex(key)];
+    return slot >= 0 && slot_keys_[slot] == key ? slot : -1;
+  }
+  // The point storage of a slot: max_points_per_voxel offsets.
+  Eigen::Vector3f* PointsOf(int slot) {
+    return point_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel;
+  }
+  const Eigen::Vector3f* PointsOf(int slot) const {
+    return point_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel;
+  }
   int AcquireSlot(const VoxelKey& key, std::size_t bucket, InsertStats* stats);
   void ResetVoxel(int slot, const VoxelKey& key);
   void AddPoints(int slot, int begin, int end, const std::vector<Eigen::Vector3d>& points,
