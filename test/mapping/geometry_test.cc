@@ -88,6 +88,25 @@ TEST(MomentSumsTest, MatchesTwoPassMeanAndCovarianceFarFromTheOrigin) {
   EXPECT_LT((sums.Covariance() - cov).norm(), 1e-9);
 }
 
+// Checks the grid's invariants over `pts`: every cell found by its key, cells in strictly
+// ascending key order, each point in the cell of its key. Returns the points held.
+int ExpectConsistentCells(const PointGrid& grid, const std::vector<Vector3d>& pts) {
+  int total = 0;
+  for (int c = 0; c < grid.num_cells(); ++c) {
+    total += grid.cell_count(c);
+    EXPECT_EQ(grid.FindCell(grid.cell_key(c)), c);
+    if (c > 0) {
+      EXPECT_TRUE(grid.cell_key(c - 1) < grid.cell_key(c)) << c;
+    }
+    for (const std::int32_t* it = grid.cell_begin(c); it != grid.cell_end(c); ++it) {
+      VoxelKey k;
+      EXPECT_TRUE(grid.KeyOfPoint(pts[*it], &k));
+      EXPECT_EQ(k, grid.cell_key(c));
+    }
+  }
+  return total;
+}
+
 TEST(PointGridTest, NeighbourhoodHoldsEveryPointWithinOneCell) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> uni(-3.0, 3.0);
@@ -95,15 +114,7 @@ TEST(PointGridTest, NeighbourhoodHoldsEveryPointWithinOneCell) {
   for (int i = 0; i < 2000; ++i) pts.emplace_back(uni(rng), uni(rng), uni(rng));
   pts.emplace_back(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
   const PointGrid grid(pts, 0.7);
-  int total = 0;
-  for (int c = 0; c < grid.num_cells(); ++c) {
-    total += grid.cell_count(c);
-    EXPECT_EQ(grid.FindCell(grid.cell_key(c)), c);
-    if (c > 0) {
-      EXPECT_TRUE(grid.cell_key(c - 1) < grid.cell_key(c));
-    }
-  }
-  EXPECT_EQ(total, 2000);  // the NaN point is in no cell
+  EXPECT_EQ(ExpectConsistentCells(grid, pts), 2000);  // the NaN point is in no cell
   EXPECT_EQ(grid.FindCell({1000, 0, 0}), -1);
   for (int t = 0; t < 50; ++t) {
     const Vector3d q(uni(rng), uni(rng), uni(rng));
@@ -133,20 +144,8 @@ TEST(PointGridTest, CellsAreInKeyOrderOverAnyExtent) {
     std::uniform_real_distribution<double> uni(-far, far);
     for (int i = 0; i < 500; ++i) pts.emplace_back(uni(rng), uni(rng) * 1e-3, uni(rng));
     const PointGrid grid(pts, 1.0);
-    int total = 0;
-    for (int c = 0; c < grid.num_cells(); ++c) {
-      total += grid.cell_count(c);
-      EXPECT_EQ(grid.FindCell(grid.cell_key(c)), c);
-      if (c > 0) {
-        EXPECT_TRUE(grid.cell_key(c - 1) < grid.cell_key(c)) << far << " " << c;
-      }
-      for (const std::int32_t* it = grid.cell_begin(c); it != grid.cell_end(c); ++it) {
-        VoxelKey k;
-        ASSERT_TRUE(grid.KeyOfPoint(pts[*it], &k));
-        EXPECT_EQ(k, grid.cell_key(c));
-      }
-    }
-    EXPECT_EQ(total, 500);
+    SCOPED_TRACE(far);
+    EXPECT_EQ(ExpectConsistentCells(grid, pts), 500);
   }
 }
 
