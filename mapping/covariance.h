@@ -34,29 +34,42 @@ Eigen::Matrix3d RegularizeCovariance(const SurfaceShape& shape,
                                      const Eigen::Vector3d& plane_eigenvalues);
 
 // Mean and covariance accumulated from sums taken relative to an anchor point (near the
-// points, so the sums stay small and the covariance is numerically stable).
+// points, so the sums stay small and the covariance is numerically stable). The six distinct
+// second moments are summed, not the nine entries of the outer product: the products are
+// commutative, so the symmetric result is the same to the bit, for two thirds of the work.
 class MomentSums {
  public:
   explicit MomentSums(const Eigen::Vector3d& anchor = Eigen::Vector3d::Zero()) : anchor_(anchor) {}
   void Add(const Eigen::Vector3d& p) {
-    const Eigen::Vector3d d = p - anchor_;
+    const double dx = p.x() - anchor_.x();
+    const double dy = p.y() - anchor_.y();
+    const double dz = p.z() - anchor_.z();
     ++n_;
-    sum_ += d;
-    sum_sq_ += d * d.transpose();
+    sx_ += dx;
+    sy_ += dy;
+    sz_ += dz;
+    sxx_ += dx * dx;
+    sxy_ += dx * dy;
+    sxz_ += dx * dz;
+    syy_ += dy * dy;
+    syz_ += dy * dz;
+    szz_ += dz * dz;
   }
   int count() const { return n_; }
-  Eigen::Vector3d Mean() const { return anchor_ + sum_ / n_; }
+  Eigen::Vector3d Mean() const { return anchor_ + Eigen::Vector3d(sx_, sy_, sz_) / n_; }
   // Maximum-likelihood covariance (divides by n); needs count() >= 1.
   Eigen::Matrix3d Covariance() const {
-    const Eigen::Vector3d m = sum_ / n_;
-    return sum_sq_ / n_ - m * m.transpose();
+    const Eigen::Vector3d m = Eigen::Vector3d(sx_, sy_, sz_) / n_;
+    Eigen::Matrix3d second;
+    second << sxx_, sxy_, sxz_, sxy_, syy_, syz_, sxz_, syz_, szz_;
+    return second / n_ - m * m.transpose();
   }
 
  private:
   Eigen::Vector3d anchor_;
   int n_ = 0;
-  Eigen::Vector3d sum_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sum_sq_ = Eigen::Matrix3d::Zero();
+  double sx_ = 0.0, sy_ = 0.0, sz_ = 0.0;
+  double sxx_ = 0.0, sxy_ = 0.0, sxz_ = 0.0, syy_ = 0.0, syz_ = 0.0, szz_ = 0.0;
 };
 
 }  // namespace ealio::mapping

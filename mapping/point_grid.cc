@@ -11,8 +11,8 @@ namespace ealio::mapping {
 namespace {
 
 // Keys as integers of the same order (x, then y, then z), so that sorting compares integers:
-// each coordinate relative to the smallest of the set, in 21 bits. Valid() is false when the
-// set spans 2^21 cells or more along an axis.
+// each coordinate relative to the smallest of the set, in as many bits as the set's extent
+// along that axis needs. Valid() is false when the three need more than 63 bits.
 class KeyPacker {
  public:
   explicit KeyPacker(const std::vector<VoxelKey>& keys) {
@@ -23,24 +23,48 @@ class KeyPacker {
       lo_ = {std::min(lo_.x, k.x), std::min(lo_.y, k.y), std::min(lo_.z, k.z)};
       hi = {std::max(hi.x, k.x), std::max(hi.y, k.y), std::max(hi.z, k.z)};
     }
-    valid_ = Fits(lo_.x, hi.x) && Fits(lo_.y, hi.y) && Fits(lo_.z, hi.z);
+    shift_y_ = BitsFor(lo_.z, hi.z);
+    shift_x_ = shift_y_ + BitsFor(lo_.y, hi.y);
+    bits_ = shift_x_ + BitsFor(lo_.x, hi.x);
   }
-  bool Valid() const { return valid_; }
+  bool Valid() const { return bits_ <= 63; }
+  int bits() const { return bits_; }
   std::uint64_t Pack(const VoxelKey& k) const {
-    return (Offset(k.x, lo_.x) << (2 * kBits)) | (Offset(k.y, lo_.y) << kBits) | Offset(k.z, lo_.z);
+    return (Offset(k.x, lo_.x) << shift_x_) | (Offset(k.y, lo_.y) << shift_y_) | Offset(k.z, lo_.z);
   }
 
  private:
-  static constexpr int kBits = 21;
-  static bool Fits(std::int32_t lo, std::int32_t hi) {
-    return std::int64_t{hi} - lo < (std::int64_t{1} << kBits);
+  static int BitsFor(std::int32_t lo, std::int32_t hi) {
+    int bits = 0;
+    for (std::uint64_t span = Offset(hi, lo); span != 0; span >>= 1) ++bits;
+    return bits;
   }
   static std::uint64_t Offset(std::int32_t v, std::int32_t lo) {
     return static_cast<std::uint64_t>(std::int64_t{v} - lo);
   }
   VoxelKey lo_;
-  bool valid_ = true;
+  int shift_y_ = 0, shift_x_ = 0, bits_ = 0;
 };
+
+// Sorts (packed key, index) pairs by key, least significant digit first: a few linear passes
+// over the array where a comparison sort took log2(n) of them. Stable.
+void RadixSortByKey(int key_bits, std::vector<std::pair<std::uint64_t, std::int32_t>>* items) {
+  constexpr int kDigitBits = 11;
+  constexpr std::size_t kBuckets = std::size_t{1} << kDigitBits;
+  std::vector<std::pair<std::uint64_t, std::int32_t>> buffer(items->size());
+  std::vector<std::size_t> start(kBuckets);
+  for (int shift = 0; shift < key_bits; shift += kDigitBits) {
+    std::fill(start.begin(), start.end(), 0);
+    for (const auto& it : *items) ++start[(it.first >> shift) & (kBuckets - 1)];
+    std::size_t offset = 0;
+    for (std::size_t& s : start) offset += std::exchange(s, offset);
+    for (const auto& it : *items) buffer[start[(it.first >> shift) & (kBuckets - 1)]++] = it;
+    items->swap(buffer);
+  }
+}
+
+// Below this many cells a comparison sort is as fast as the radix passes.
+constexpr std::size_t kRadixSortMinCells = 512;
 
 }  // namespace
 
@@ -82,6 +106,39 @@ PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell_siz
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (cell_of[i] >= 0) order_[next[cell_of[i]]++] = static_cast<std::int32_t>(i);
   }
+  IndexColumns();
+}
+
+namespace {
+
+std::uint64_t HashColumn(std::int32_t x, std::int32_t y) { return HashKey({x, y, 0}); }
+
+}  // namespace
+
+void PointGrid::IndexColumns() {
+  int columns = 0;
+  for (int c = 0; c < num_cells(); ++c) {
+    columns +=
+        c == 0 || cell_keys_[c].x != cell_keys_[c - 1].x || cell_keys_[c].y != cell_keys_[c - 1].y;
+  }
+  std::size_t size = 16;
+  while (size < 2 * static_cast<std::size_t>(columns)) size *= 2;
+  column_table_.assign(size, -1);
+  column_mask_ = size - 1;
+  for (int c = 0; c < num_cells(); ++c) {
+    const VoxelKey& k = cell_keys_[c];
+    if (c > 0 && k.x == cell_keys_[c - 1].x && k.y == cell_keys_[c - 1].y) continue;
+    std::uint64_t h = HashColumn(k.x, k.y) & column_mask_;
+    while (column_table_[h] >= 0) h = (h + 1) & column_mask_;
+    column_table_[h] = c;
+  }
+}
+
+int PointGrid::FindColumn(int x, int y) const {
+  for (std::uint64_t h = HashColumn(x, y) & column_mask_;; h = (h + 1) & column_mask_) {
+    const std::int32_t c = column_table_[h];
+    if (c < 0 || (cell_keys_[c].x == x && cell_keys_[c].y == y)) return c;
+  }
 }
 
 void PointGrid::SortCellsByKey(std::vector<std::int32_t>* cell_of,
@@ -120,8 +177,12 @@ std::vector<std::int32_t> PointGrid::CellsInKeyOrder() const {
   for (std::size_t c = 0; c < n; ++c) {
     packed[c] = {packer.Pack(cell_keys_[c]), static_cast<std::int32_t>(c)};
   }
-  std::sort(packed.begin(), packed.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (n >= kRadixSortMinCells) {
+    RadixSortByKey(packer.bits(), &packed);
+  } else {
+    std::sort(packed.begin(), packed.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
   for (std::size_t r = 0; r < n; ++r) order[r] = packed[r].second;
   return order;
 }

@@ -71,19 +71,21 @@ class PointGrid {
     for (const std::int32_t* it = cell_begin(cell); it != cell_end(cell); ++it) f(*it);
   }
   // Calls f(cell) for the occupied cells (x, y, z0..z1), ascending z. Cells are in key order,
-  // so once the column's first occupied cell is found the others follow it directly: one
-  // table look-up per column instead of one per cell, most of the time.
+  // so a column's cells follow each other: one look-up finds the column, whatever the number
+  // of its cells (or of the empty cells of the range).
   template <typename F>
   void ForEachCellInColumn(int x, int y, int z0, int z1, F&& f) const {
-    int cell = -1;
-    for (int z = z0; z <= z1 && cell < 0; ++z) cell = FindCell({x, y, z});
-    if (cell < 0) return;
-    for (const int n = num_cells(); cell < n; ++cell) {
+    const int n = num_cells();
+    for (int cell = FindColumn(x, y); cell >= 0 && cell < n; ++cell) {
       const VoxelKey& k = cell_keys_[cell];
       if (k.x != x || k.y != y || k.z > z1) break;
-      f(cell);
+      if (k.z >= z0) f(cell);
     }
   }
+  // The first cell (lowest z) of column (x, y), or -1.
+  int FindColumn(int x, int y) const;
+  // Fills the column table from the sorted cells.
+  void IndexColumns();
   // The table slot holding `key`'s cell, or the empty slot where it would go.
   std::uint64_t Slot(const VoxelKey& key) const;
   // Renumbers the cells (keys, counts, the points' cells and the table) in key order.
@@ -99,6 +101,8 @@ class PointGrid {
   std::vector<std::int32_t> order_;       // point indices grouped by cell
   std::vector<std::int32_t> table_;       // open addressing: cell index or -1
   std::uint64_t table_mask_ = 0;
+  std::vector<std::int32_t> column_table_;  // open addressing: a column's first cell or -1
+  std::uint64_t column_mask_ = 0;
 };
 
 }  // namespace ealio::mapping

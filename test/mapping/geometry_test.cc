@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -88,6 +89,34 @@ TEST(MomentSumsTest, MatchesTwoPassMeanAndCovarianceFarFromTheOrigin) {
   EXPECT_LT((sums.Covariance() - cov).norm(), 1e-9);
 }
 
+// The six distinct second moments give the covariance of the full outer products to the bit
+// (the products commute), and it is exactly symmetric.
+TEST(MomentSumsTest, SixMomentsGiveTheOuterProductCovarianceBitForBit) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> uni(-3.0, 3.0);
+  const Vector3d anchor(12.3, -4.5, 0.7);
+  MomentSums sums(anchor);
+  Vector3d sum = Vector3d::Zero();
+  Matrix3d sum_sq = Matrix3d::Zero();
+  for (int i = 0; i < 57; ++i) {
+    const Vector3d p = anchor + Vector3d(uni(rng), uni(rng), 0.01 * uni(rng));
+    sums.Add(p);
+    const Vector3d d = p - anchor;
+    sum += d;
+    sum_sq += d * d.transpose();
+  }
+  const Vector3d m = sum / 57;
+  const Matrix3d want = sum_sq / 57 - m * m.transpose();
+  const Matrix3d got = sums.Covariance();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(got(r, c), want(r, c)) << r << c;
+      EXPECT_EQ(got(r, c), got(c, r)) << r << c;
+    }
+  }
+  EXPECT_EQ(sums.Mean(), Vector3d(anchor + sum / 57));
+}
+
 // Checks the grid's invariants over `pts`: every cell found by its key, cells in strictly
 // ascending key order, each point in the cell of its key. Returns the points held.
 int ExpectConsistentCells(const PointGrid& grid, const std::vector<Vector3d>& pts) {
@@ -137,20 +166,24 @@ TEST(PointGridTest, NeighbourhoodHoldsEveryPointWithinOneCell) {
 
 // Keys spanning more than 2^21 cells along an axis cannot be packed for the sort: the grid
 // falls back to comparing keys and must still hold its cells in key order.
+// Both sorts (comparison for few cells, radix passes for many) and the fallback for extents
+// beyond 63 packed bits order the cells alike.
 TEST(PointGridTest, CellsAreInKeyOrderOverAnyExtent) {
-  for (const double far : {10.0, 1e7}) {
-    std::vector<Vector3d> pts;
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> uni(-far, far);
-    for (int i = 0; i < 500; ++i) pts.emplace_back(uni(rng), uni(rng) * 1e-3, uni(rng));
-    const PointGrid grid(pts, 1.0);
-    SCOPED_TRACE(far);
-    EXPECT_EQ(ExpectConsistentCells(grid, pts), 500);
+  for (const double far : {10.0, 1e4, 1e7}) {
+    for (const int n : {500, 3000}) {
+      std::vector<Vector3d> pts;
+      std::mt19937 rng(3);
+      std::uniform_real_distribution<double> uni(-far, far);
+      for (int i = 0; i < n; ++i) pts.emplace_back(uni(rng), uni(rng) * 1e-3, uni(rng));
+      const PointGrid grid(pts, 1.0);
+      SCOPED_TRACE(std::to_string(far) + " " + std::to_string(n));
+      EXPECT_EQ(ExpectConsistentCells(grid, pts), n);
+    }
   }
 }
 
-// The neighbour cells come in key order, whichever cells of a column are empty (the walk
-// along a column starts at its first occupied cell).
+// The neighbour cells come in key order, whichever cells of a column are empty or lie below
+// or above the block (one look-up finds a column; its cells outside the block are skipped).
 TEST(PointGridTest, NeighbourCellsAreEveryOccupiedCellOfTheBlockInKeyOrder) {
   std::vector<Vector3d> pts;
   std::mt19937 rng(5);
