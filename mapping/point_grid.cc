@@ -66,6 +66,8 @@ void RadixSortByKey(int key_bits, std::vector<std::pair<std::uint64_t, std::int3
 // Below this many cells a comparison sort is as fast as the radix passes.
 constexpr std::size_t kRadixSortMinCells = 512;
 
+std::uint64_t HashColumn(std::int32_t x, std::int32_t y) { return HashKey({x, y, 0}); }
+
 }  // namespace
 
 PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell_size)
@@ -109,26 +111,19 @@ PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell_siz
   IndexColumns();
 }
 
-namespace {
-
-std::uint64_t HashColumn(std::int32_t x, std::int32_t y) { return HashKey({x, y, 0}); }
-
-}  // namespace
-
 void PointGrid::IndexColumns() {
-  int columns = 0;
-  for (int c = 0; c < num_cells(); ++c) {
-    columns +=
-        c == 0 || cell_keys_[c].x != cell_keys_[c - 1].x || cell_keys_[c].y != cell_keys_[c - 1].y;
-  }
+  const auto starts_column = [this](int c) {
+    return c == 0 || !InColumn(cell_keys_[c - 1], cell_keys_[c].x, cell_keys_[c].y);
+  };
+  std::size_t columns = 0;
+  for (int c = 0; c < num_cells(); ++c) columns += starts_column(c);
   std::size_t size = 16;
-  while (size < 2 * static_cast<std::size_t>(columns)) size *= 2;
+  while (size < 2 * columns) size *= 2;
   column_table_.assign(size, -1);
   column_mask_ = size - 1;
   for (int c = 0; c < num_cells(); ++c) {
-    const VoxelKey& k = cell_keys_[c];
-    if (c > 0 && k.x == cell_keys_[c - 1].x && k.y == cell_keys_[c - 1].y) continue;
-    std::uint64_t h = HashColumn(k.x, k.y) & column_mask_;
+    if (!starts_column(c)) continue;
+    std::uint64_t h = HashColumn(cell_keys_[c].x, cell_keys_[c].y) & column_mask_;
     while (column_table_[h] >= 0) h = (h + 1) & column_mask_;
     column_table_[h] = c;
   }
@@ -137,7 +132,7 @@ void PointGrid::IndexColumns() {
 int PointGrid::FindColumn(int x, int y) const {
   for (std::uint64_t h = HashColumn(x, y) & column_mask_;; h = (h + 1) & column_mask_) {
     const std::int32_t c = column_table_[h];
-    if (c < 0 || (cell_keys_[c].x == x && cell_keys_[c].y == y)) return c;
+    if (c < 0 || InColumn(cell_keys_[c], x, y)) return c;
   }
 }
 

@@ -1,6 +1,7 @@
 // A uniform grid over one scan's points, for neighbour searches without a k-d tree: the
-// points grouped by cell (cells in key order, points in index order within a cell) and an
-// open-addressing table from cell key to cell. Built once per scan; queries allocate nothing.
+// points grouped by cell (cells in key order, points in index order within a cell), an
+// open-addressing table from cell key to cell and another from column (x, y) to its first
+// cell. Built once per scan; queries allocate nothing.
 #pragma once
 
 #include <cstdint>
@@ -78,10 +79,11 @@ class PointGrid {
     const int n = num_cells();
     for (int cell = FindColumn(x, y); cell >= 0 && cell < n; ++cell) {
       const VoxelKey& k = cell_keys_[cell];
-      if (k.x != x || k.y != y || k.z > z1) break;
+      if (!InColumn(k, x, y) || k.z > z1) break;
       if (k.z >= z0) f(cell);
     }
   }
+  static bool InColumn(const VoxelKey& k, int x, int y) { return k.x == x && k.y == y; }
   // The first cell (lowest z) of column (x, y), or -1.
   int FindColumn(int x, int y) const;
   // Fills the column table from the sorted cells.

@@ -102,9 +102,9 @@ InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
     const VoxelKey key = scratch_[begin].first;
     for (end = begin + 1; end < n && scratch_[end].first == key;) ++end;
     const std::size_t bucket = BucketIndex(key);
-    const std::int32_t occupant = buckets_[bucket];
-    const bool exists = occupant >= 0 && slot_keys_[occupant] == key;
-    const VoxelDecision decision = decide(exists ? &voxels_[occupant] : nullptr);
+    int slot = SlotIn(bucket, key);
+    const bool exists = slot >= 0;
+    const VoxelDecision decision = decide(exists ? &voxels_[slot] : nullptr);
     if (decision.action == VoxelDecision::Action::kRefuse) {
       ++stats.refused;
       continue;
@@ -112,7 +112,6 @@ InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
     if (!std::isfinite(decision.confidence)) {
       throw MappingError("VoxelMap::Insert: the decider returned a non-finite confidence");
     }
-    int slot = occupant;
     if (exists) {
       ++stats.updated;
       Unlink(slot);

@@ -132,8 +132,10 @@ class VoxelMap {
 
  private:
   // The slot of the voxel with this key, or -1 (checked against the compact key copies).
-  std::int32_t SlotOf(const VoxelKey& key) const {
-    const std::int32_t slot = buckets_[BucketIndex(key)];
+  std::int32_t SlotOf(const VoxelKey& key) const { return SlotIn(BucketIndex(key), key); }
+  // As SlotOf, with the key's bucket already known.
+  std::int32_t SlotIn(std::size_t bucket, const VoxelKey& key) const {
+    const std::int32_t slot = buckets_[bucket];
     return slot >= 0 && slot_keys_[slot] == key ? slot : -1;
   }
   // The point storage of a slot: max_points_per_voxel offsets.
