@@ -24,18 +24,19 @@ std::vector<StampedPose> ApplyBodyTransform(const std::vector<StampedPose>& traj
   return out;
 }
 
-Eigen::Isometry3d ParseExtrinsic(const std::string& text) {
+std::vector<double> ParseNumbers(const std::string& text, std::size_t count,
+                                 const std::string& what) {
   std::string spaced = text;
   std::replace(spaced.begin(), spaced.end(), ',', ' ');
   std::istringstream is(spaced);
   std::vector<std::string> tokens;
   for (std::string token; is >> token;) tokens.push_back(token);
-  if (tokens.size() != 7) {
+  if (tokens.size() != count) {
     throw EvalError(EvalErrorCode::kBadParameter,
-                    "extrinsic \"" + text + "\": expected 7 numbers \"x y z qx qy qz qw\"");
+                    what + " \"" + text + "\": expected " + std::to_string(count) + " numbers");
   }
-  double v[7] = {};
-  for (int i = 0; i < 7; ++i) {
+  std::vector<double> v(count);
+  for (std::size_t i = 0; i < count; ++i) {
     std::size_t used = 0;
     try {
       v[i] = std::stod(tokens[i], &used);
@@ -44,9 +45,19 @@ Eigen::Isometry3d ParseExtrinsic(const std::string& text) {
     }
     if (used != tokens[i].size() || !std::isfinite(v[i])) {
       throw EvalError(EvalErrorCode::kBadParameter,
-                      "extrinsic \"" + text + "\": \"" + tokens[i] + "\" is not a finite number");
+                      what + " \"" + text + "\": \"" + tokens[i] + "\" is not a finite number");
     }
   }
+  return v;
+}
+
+Eigen::Vector3d ParseVector3(const std::string& text, const std::string& what) {
+  const std::vector<double> v = ParseNumbers(text, 3, what);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+Eigen::Isometry3d ParseExtrinsic(const std::string& text) {
+  const std::vector<double> v = ParseNumbers(text, 7, "extrinsic (x y z qx qy qz qw)");
   Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
   if (std::abs(q.norm() - 1.0) > 1e-3) {
     throw EvalError(EvalErrorCode::kBadParameter,

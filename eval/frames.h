@@ -4,6 +4,7 @@
 // is compared.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -23,5 +24,13 @@ std::vector<StampedPose> ApplyBodyTransform(const std::vector<StampedPose>& traj
 // seven finite numbers or if the quaternion's norm is not within 1e-3 of one (a sign that the
 // order is not x y z w or that a value is mistyped); the quaternion is then normalised.
 Eigen::Isometry3d ParseExtrinsic(const std::string& text);
+
+// Parses `count` finite numbers separated by whitespace or commas. Throws
+// EvalError(kBadParameter) naming `what` and the text otherwise.
+std::vector<double> ParseNumbers(const std::string& text, std::size_t count,
+                                 const std::string& what);
+
+// Parses "x y z" (whitespace or commas between) with ParseNumbers.
+Eigen::Vector3d ParseVector3(const std::string& text, const std::string& what);
 
 }  // namespace ealio::eval

@@ -9,6 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include "io/bag_writer.h"
+#include "io/trajectory.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -16,8 +19,10 @@ namespace fs = std::filesystem;
 const std::string kApp = std::string(EALIO_BINARY_DIR) + "/apps/ealio_eval";
 const std::string kData = std::string(EALIO_SOURCE_DIR) + "/test/data/eval/";
 
-int RunApp(const std::string& args, const fs::path& log) {
-  const int status = std::system((kApp + " " + args + " > " + log.string() + " 2>&1").c_str());
+const std::string kDeadReckon = std::string(EALIO_BINARY_DIR) + "/apps/ealio_dead_reckon";
+
+int RunApp(const std::string& args, const fs::path& log, const std::string& app = kApp) {
+  const int status = std::system((app + " " + args + " > " + log.string() + " 2>&1").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -65,6 +70,54 @@ TEST_F(EvalApp, BadInputGivesOneMessageAndExitCodeOne) {
   EXPECT_NE(ReadAll(log).find("no matching timestamps"), std::string::npos) << ReadAll(log);
   EXPECT_EQ(RunApp("--est " + kData + "est.tum --ref " + kData + "ref.tum --align affine", log), 1);
   EXPECT_EQ(RunApp("--est " + kData + "est.tum", log), 1);
+}
+
+// An IMU standing still for 10 s with a bias, written in g as the Livox IMU writes it, and a
+// reference standing still: told the bias by a static start, the bound stays put; told
+// nothing, it drifts b t^2 / 2 along the one axis it is asked for.
+TEST_F(EvalApp, DeadReckonWritesTheBoundOfAStillImu) {
+  if (!fs::exists(kDeadReckon)) GTEST_SKIP() << kDeadReckon << " is not built";
+  const Eigen::Vector3d bias(0.02, -0.01, 0.0);
+  {
+    ealio::io::BagWriter bag((dir_ / "still.bag").string());
+    for (int k = 0; k <= 1000; ++k) {
+      ealio::ImuSample s;
+      s.time = 100.0 + 0.01 * k;
+      s.acc = Eigen::Vector3d(0, 0, 9.80665) + bias;
+      bag.WriteImu("/livox/imu", s, "livox_frame", 1.0 / 9.80665);
+    }
+  }
+  std::vector<ealio::StampedPose> ref(11);
+  for (int k = 0; k <= 10; ++k) ref[k].time = 100.0 + k;
+  ealio::io::WriteTum((dir_ / "ref.tum").string(), ref);
+  const std::string common = "--bag " + (dir_ / "still.bag").string() + " --ref " +
+                             (dir_ / "ref.tum").string() + " --out " + (dir_ / "dr.tum").string();
+  ASSERT_EQ(RunApp(common + " --static_bias_seconds 2", dir_ / "log.txt", kDeadReckon), 0)
+      << ReadAll(dir_ / "log.txt");
+  EXPECT_LT(ealio::io::ReadTum((dir_ / "dr.tum").string()).back().p.norm(), 1e-6);
+  ASSERT_EQ(RunApp(common + " --axis 1,0,0", dir_ / "log.txt", kDeadReckon), 0)
+      << ReadAll(dir_ / "log.txt");
+  const Eigen::Vector3d end = ealio::io::ReadTum((dir_ / "dr.tum").string()).back().p;
+  EXPECT_NEAR(end.x(), 0.5 * bias.x() * 100.0, 1e-4);  // written in g as float64
+  EXPECT_EQ(end.y(), 0.0);
+}
+
+TEST_F(EvalApp, DeadReckonBadInputGivesOneMessageAndExitCodeOne) {
+  if (!fs::exists(kDeadReckon)) GTEST_SKIP() << kDeadReckon << " is not built";
+  const fs::path log = dir_ / "log.txt";
+  const std::string out = " --out " + (dir_ / "dr.tum").string();
+  EXPECT_EQ(RunApp("--bag " + (dir_ / "missing.bag").string() + " --ref " + kData + "ref.tum" + out,
+                   log, kDeadReckon),
+            1);
+  EXPECT_NE(ReadAll(log).find("missing.bag"), std::string::npos) << ReadAll(log);
+  EXPECT_EQ(RunApp("--bag x.bag --ref " + kData + "ref.tum --axis \"1 0\"" + out, log, kDeadReckon),
+            1);
+  EXPECT_NE(ReadAll(log).find("--axis"), std::string::npos) << ReadAll(log);
+  EXPECT_EQ(RunApp("--bag x.bag --ref " + kData + "ref.tum --acc_unit km" + out, log, kDeadReckon),
+            1);
+  EXPECT_NE(ReadAll(log).find("--acc_unit"), std::string::npos) << ReadAll(log);
+  EXPECT_EQ(RunApp("--ref " + kData + "ref.tum" + out, log, kDeadReckon), 1);
+  EXPECT_FALSE(fs::exists(dir_ / "dr.tum"));
 }
 
 }  // namespace
