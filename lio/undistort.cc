@@ -37,49 +37,99 @@ ImuPropagation::SlerpStep ImuPropagation::MakeSlerpStep(const Eigen::Quaterniond
   return s;
 }
 
-Eigen::Isometry3d ImuPropagation::PoseAt(double t) const {
-  auto it = std::lower_bound(poses_.begin(), poses_.end(), t,
-                             [](const Stamped& s, double time) { return s.time < time; });
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  if (it == poses_.begin() || it == poses_.end()) {
-    const Stamped& s = it == poses_.end() ? poses_.back() : poses_.front();
-    T.linear() = s.q.toRotationMatrix();
-    T.translation() = s.p;
-    return T;
+namespace {
+
+// sin(x) for the half-angles of one integration step (a few mrad): the series is exact to
+// rounding below 0.05 rad (the first term left out is x^9 / 9! < 1e-17 x), at a fraction of
+// the cost of the library's sin, and undistortion takes two per point.
+double SinOfSmall(double x) {
+  if (std::abs(x) >= 0.05) return std::sin(x);
+  const double x2 = x * x;
+  return x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
+}
+
+}  // namespace
+
+std::size_t ImuPropagation::NextPose(double t, std::size_t from) const {
+  const auto later = [t](const Stamped& s) { return s.time > t; };
+  if (from > 0 && from <= poses_.size() && poses_[from - 1].time <= t) {
+    // Most calls land in the step of the call before, or the next one.
+    for (std::size_t k = from; k < poses_.size() && k < from + 4; ++k) {
+      if (later(poses_[k])) return k;
+    }
+    if (from + 4 >= poses_.size()) return poses_.size();
   }
-  const Stamped& b = *it;
-  const Stamped& a = *(it - 1);
+  return static_cast<std::size_t>(
+      std::upper_bound(poses_.begin(), poses_.end(), t,
+                       [](double time, const Stamped& s) { return time < s.time; }) -
+      poses_.begin());
+}
+
+void ImuPropagation::Interpolate(double t, std::size_t next, Eigen::Matrix3d* R,
+                                 Eigen::Vector3d* p) const {
+  if (next == 0 || next == poses_.size()) {
+    const Stamped& s = next == 0 ? poses_.front() : poses_.back();
+    *R = s.q.toRotationMatrix();
+    *p = s.p;
+    return;
+  }
+  const Stamped& b = poses_[next];
+  const Stamped& a = poses_[next - 1];
   const double u = b.time > a.time ? (t - a.time) / (b.time - a.time) : 0.0;
   // Eigen's slerp(u), with the step's acos and sin taken once: most of the cost of a pose,
   // and undistortion asks for thousands of poses per scan.
-  const SlerpStep& s = steps_[static_cast<std::size_t>(it - poses_.begin()) - 1];
+  const SlerpStep& s = steps_[next - 1];
   double scale0 = 1.0 - u;
   double scale1 = u;
   if (!s.linear) {
-    scale0 = std::sin((1.0 - u) * s.theta) / s.sin_theta;
-    scale1 = std::sin(u * s.theta) / s.sin_theta;
+    scale0 = SinOfSmall((1.0 - u) * s.theta) / s.sin_theta;
+    scale1 = SinOfSmall(u * s.theta) / s.sin_theta;
   }
   if (s.flip) scale1 = -scale1;
-  T.linear() = Eigen::Quaterniond(scale0 * a.q.coeffs() + scale1 * b.q.coeffs()).toRotationMatrix();
-  T.translation() = a.p + u * (b.p - a.p);
+  *R = Eigen::Quaterniond(scale0 * a.q.coeffs() + scale1 * b.q.coeffs()).toRotationMatrix();
+  *p = a.p + u * (b.p - a.p);
+}
+
+Eigen::Isometry3d ImuPropagation::PoseAt(double t) const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  Interpolate(t, NextPose(t, 0), &R, &p);
+  T.linear() = R;
+  T.translation() = p;
   return T;
+}
+
+void ImuPropagation::Cursor::PoseAt(double t, Eigen::Matrix3d* R, Eigen::Vector3d* p) {
+  next_ = motion_.NextPose(t, next_);
+  motion_.Interpolate(t, next_, R, p);
 }
 
 std::vector<Eigen::Vector3d> UndistortScan(const LidarScan& scan, const ImuPropagation& motion,
                                            const Eigen::Isometry3d& T_imu_lidar) {
   const Eigen::Isometry3d T_lidar_world =
       T_imu_lidar.inverse() * motion.PoseAt(motion.end().time).inverse();
+  const Eigen::Matrix3d R_lw = T_lidar_world.linear();
+  const Eigen::Vector3d t_lw = T_lidar_world.translation();
+  const Eigen::Matrix3d R_il = T_imu_lidar.linear();
+  const Eigen::Vector3d t_il = T_imu_lidar.translation();
   std::vector<Eigen::Vector3d> out;
   out.reserve(scan.points.size());
+  ImuPropagation::Cursor cursor(motion);
   // Points share a few distinct times per integration step; reuse the relative pose.
   double cached_time = -1e300;
-  Eigen::Isometry3d T_end_lidar = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d R_end_imu = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t_end_imu = Eigen::Vector3d::Zero();
   for (const LidarPoint& pt : scan.points) {
     if (pt.time != cached_time) {
       cached_time = pt.time;
-      T_end_lidar = T_lidar_world * motion.PoseAt(pt.time) * T_imu_lidar;
+      Eigen::Matrix3d R;
+      Eigen::Vector3d p;
+      cursor.PoseAt(pt.time, &R, &p);
+      R_end_imu = R_lw * R;
+      t_end_imu = R_lw * p + t_lw;
     }
-    out.push_back(T_end_lidar * pt.p_lidar.cast<double>());
+    out.push_back(R_end_imu * (R_il * pt.p_lidar.cast<double>() + t_il) + t_end_imu);
   }
   return out;
 }

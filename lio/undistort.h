@@ -3,6 +3,7 @@
 // the points, as in the paper's Fig. 2 and FAST-LIO).
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
@@ -26,6 +27,18 @@ class ImuPropagation {
   // T_world_imu at time t, interpolated between the integration steps (clamped to the range).
   Eigen::Isometry3d PoseAt(double t) const;
 
+  // PoseAt for a run of times that mostly do not decrease (a scan's points): it walks on from
+  // the last step instead of searching for it.
+  class Cursor {
+   public:
+    explicit Cursor(const ImuPropagation& motion) : motion_(motion) {}
+    void PoseAt(double t, Eigen::Matrix3d* R, Eigen::Vector3d* p);
+
+   private:
+    const ImuPropagation& motion_;
+    std::size_t next_ = 0;  // index of the first pose later than the last time asked for
+  };
+
  private:
   struct Stamped {
     double time;
@@ -41,6 +54,10 @@ class ImuPropagation {
     double sin_theta = 0.0;
   };
   static SlerpStep MakeSlerpStep(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
+  // The first pose later than t (or poses_.size()), searching from `from` on when it can.
+  std::size_t NextPose(double t, std::size_t from) const;
+  // The pose at t, given `next` = NextPose(t, ...).
+  void Interpolate(double t, std::size_t next, Eigen::Matrix3d* R, Eigen::Vector3d* p) const;
   Preintegration preintegration_;
   std::vector<Stamped> poses_;
   std::vector<SlerpStep> steps_;  // steps_[k]: from poses_[k] to poses_[k + 1]

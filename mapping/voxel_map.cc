@@ -190,7 +190,7 @@ void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::
 }
 
 void VoxelMap::UpdateShape(Voxel* v) const {
-  const SurfaceShape shape = AnalyzeCovariance(v->Covariance());
+  const SurfaceShape shape = AnalyzeCovariance(v->Covariance(), /*fast=*/true);
   v->has_covariance = true;
   v->normal = shape.normal;
   v->planarity = shape.planarity;
