@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 
+#include "mapping/huge_page_allocator.h"
 #include "mapping/voxel.h"
 #include "mapping/voxel_key.h"
 
@@ -131,6 +132,8 @@ class VoxelMap {
   std::size_t MemoryBytes() const;
 
  private:
+  template <typename T>
+  using HugeVector = std::vector<T, HugePageAllocator<T>>;
   // The slot of the voxel with this key, or -1 (checked against the compact key copies).
   std::int32_t SlotOf(const VoxelKey& key) const { return SlotIn(BucketIndex(key), key); }
   // As SlotOf, with the key's bucket already known.
@@ -155,11 +158,11 @@ class VoxelMap {
 
   VoxelMapParams params_;
   double inv_voxel_size_;
-  std::vector<Voxel> voxels_;                      // the pool, `capacity` entries
-  std::vector<Eigen::Vector3f> point_pool_;        // capacity * max_points offsets
-  std::vector<std::int32_t> buckets_;              // slot index or -1
-  std::vector<VoxelKey> slot_keys_;                // voxels_[slot].key
-  std::vector<std::int32_t> slot_counts_;          // voxels_[slot].num_points
+  HugeVector<Voxel> voxels_;                       // the pool, `capacity` entries
+  HugeVector<Eigen::Vector3f> point_pool_;         // capacity * max_points offsets
+  HugeVector<std::int32_t> buckets_;               // slot index or -1
+  HugeVector<VoxelKey> slot_keys_;                 // voxels_[slot].key
+  HugeVector<std::int32_t> slot_counts_;           // voxels_[slot].num_points
   std::uint64_t bucket_mask_ = 0;                  // buckets_.size() - 1 if a power of two
   std::vector<std::int32_t> lru_prev_, lru_next_;  // towards the most / least recent
   std::int32_t lru_head_ = -1;                     // most recently used
