@@ -22,11 +22,9 @@ PreparedScan ScanPreparation::Prepare(double time,
   if (with_normals) {
     // The regions are fitted to the scan thinned to a fine grid: the same surfaces, a fraction
     // of the neighbours to visit (normals were most of the per-scan time at full resolution).
-    mapping::PreprocessParams fine = preprocess_;
-    fine.voxel_size = kNormalCloudVoxel;
-    fine.estimate_covariance = false;
-    normals = normals_.ComputeStable(pre.points, mapping::Preprocess(pre.filtered, fine).points,
-                                     Eigen::Vector3d::Zero());
+    normals =
+        normals_.ComputeStable(pre.points, mapping::VoxelCentroids(pre.filtered, kNormalCloudVoxel),
+                               Eigen::Vector3d::Zero());
   }
   const Eigen::Matrix3d R = T_imu_lidar_.linear();
   PreparedScan out;
@@ -38,10 +36,18 @@ PreparedScan ScanPreparation::Prepare(double time,
   b.points.reserve(n);
   b.covariances.reserve(n);
   b.normals.reserve(n);
+  // A LiDAR whose axes are the IMU's (the Avia and its built-in IMU) needs no rotation of
+  // the covariances and normals, the same numbers at a fraction of the cost.
+  const bool rotated = R != Eigen::Matrix3d::Identity();
   for (size_t i = 0; i < n; ++i) {
     b.points.push_back(T_imu_lidar_ * pre.points[i]);
-    b.covariances.push_back(R * pre.regularized_covariances[i] * R.transpose());
-    b.normals.push_back(R * normals[i].normal);
+    if (rotated) {
+      b.covariances.push_back(R * pre.regularized_covariances[i] * R.transpose());
+      b.normals.push_back(R * normals[i].normal);
+    } else {
+      b.covariances.push_back(pre.regularized_covariances[i]);
+      b.normals.push_back(normals[i].normal);
+    }
   }
   b.has_covariance = pre.has_covariance;
   out.map_points.reserve(pre.filtered.size());

@@ -55,6 +55,13 @@ Eigen::Vector3d CellMean(const PointGrid& grid, int c) {
   return anchor + sum / grid.cell_count(c);
 }
 
+// The centroids of every cell of `grid`, in its key order.
+std::vector<Eigen::Vector3d> CellCentroids(const PointGrid& grid) {
+  std::vector<Eigen::Vector3d> out(grid.num_cells());
+  for (int c = 0; c < grid.num_cells(); ++c) out[c] = CellMean(grid, c);
+  return out;
+}
+
 // VSCE for centroid `c`: the covariance of the centroids of the 3x3x3 block around its cell.
 // Centroid c is the mean of the points of cell c of `grid`.
 void EstimateCovariance(const PointGrid& grid, int c, const PreprocessParams& params,
@@ -83,8 +90,7 @@ PreprocessedScan Preprocess(const std::vector<Eigen::Vector3d>& points_sensor,
 
   // Centroids of the occupied cells, in the grid's key order.
   const PointGrid raw_grid(scan.filtered, params.voxel_size);
-  scan.points.resize(raw_grid.num_cells());
-  for (int c = 0; c < raw_grid.num_cells(); ++c) scan.points[c] = CellMean(raw_grid, c);
+  scan.points = CellCentroids(raw_grid);
   scan.stats.downsampled = static_cast<int>(scan.points.size());
 
   const std::size_t m = scan.points.size();
@@ -100,6 +106,11 @@ PreprocessedScan Preprocess(const std::vector<Eigen::Vector3d>& points_sensor,
     }
   }
   return scan;
+}
+
+std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& points,
+                                            double voxel_size) {
+  return CellCentroids(PointGrid(points, voxel_size));
 }
 
 std::vector<Eigen::Vector3d> ScanPoints(const LidarScan& scan) {

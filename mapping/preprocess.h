@@ -52,6 +52,12 @@ struct PreprocessedScan {
 PreprocessedScan Preprocess(const std::vector<Eigen::Vector3d>& points_sensor,
                             const PreprocessParams& params = PreprocessParams());
 
+// The centroids of the occupied cells of a grid of `voxel_size` over `points`, in the grid's
+// key order (non-finite points left out): Preprocess's downsampling alone, without its range
+// filter or covariances. Throws MappingError on a non-positive or non-finite voxel size.
+std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& points,
+                                            double voxel_size);
+
 // The scan's points as doubles, in order.
 std::vector<Eigen::Vector3d> ScanPoints(const LidarScan& scan);
 

@@ -116,6 +116,21 @@ TEST(PreprocessTest, RejectsBadParams) {
   EXPECT_NO_THROW(Preprocess({}, PreprocessParams()));
 }
 
+// VoxelCentroids is Preprocess's downsampling alone: the same centroids, bit for bit, of a
+// cloud the range filter keeps whole; non-finite points are left out, a bad size throws.
+TEST(PreprocessTest, VoxelCentroidsArePreprocessCentroids) {
+  std::vector<Vector3d> cloud = test::CornerPoints(6.0, 5000, 4);
+  PreprocessParams params;
+  params.min_range = 0.0;
+  params.voxel_size = 0.2;
+  params.estimate_covariance = false;
+  EXPECT_EQ(VoxelCentroids(cloud, 0.2), Preprocess(cloud, params).points);
+  cloud.push_back(Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_EQ(VoxelCentroids(cloud, 0.2), Preprocess(cloud, params).points);
+  EXPECT_THROW(VoxelCentroids(cloud, 0.0), MappingError);
+  EXPECT_THROW(VoxelCentroids(cloud, std::numeric_limits<double>::infinity()), MappingError);
+}
+
 TEST(PreprocessTest, ScanPointsConvertsInOrder) {
   LidarScan scan;
   scan.points.resize(2);
