@@ -39,11 +39,11 @@ ImuPropagation::SlerpStep ImuPropagation::MakeSlerpStep(const Eigen::Quaterniond
 
 namespace {
 
-// sin(x) for the half-angles of one integration step (a few mrad): the series is exact to
-// rounding below 0.05 rad (the first term left out is x^9 / 9! < 1e-17 x), at a fraction of
-// the cost of the library's sin, and undistortion takes two per point.
+// sin(x) for the half-angles of one integration step (a few mrad): below 0.04 rad the series
+// is exact to rounding (the first term left out, x^9 / 9!, is below 2e-17 x), at a fraction
+// of the cost of the library's sin, and undistortion takes two per point.
 double SinOfSmall(double x) {
-  if (std::abs(x) >= 0.05) return std::sin(x);
+  if (std::abs(x) >= 0.04) return std::sin(x);
   const double x2 = x * x;
   return x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
 }

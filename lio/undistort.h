@@ -46,7 +46,8 @@ class ImuPropagation {
     Eigen::Vector3d p;
   };
   // The parts of the slerp from pose k to pose k + 1 that do not depend on the time, computed
-  // once per step as Eigen's slerp computes them, so PoseAt gives its very result.
+  // once per step as Eigen's slerp computes them, so PoseAt gives its result (to rounding:
+  // the sines of small angles are taken by their series).
   struct SlerpStep {
     bool linear = true;  // the rotations (nearly) coincide: interpolate linearly
     bool flip = false;   // the quaternions lie on opposite hemispheres

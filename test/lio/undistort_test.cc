@@ -1,6 +1,7 @@
 #include "lio/undistort.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -71,10 +72,12 @@ TEST(Undistort, SpinningScanOfAWallIsFlatAfterUndistortion) {
 }
 
 // Between two integration steps (400 Hz) the rotation is the slerp of the steps' rotations,
-// for a slow turn and for one fast enough that each step turns 0.75 degrees; a still platform
-// takes the linear branch and must not divide by a zero sine.
+// for a slow turn, one fast enough that each step turns 0.75 degrees, and two whose steps'
+// half-angles fall either side of where the small-angle series gives way to the library's
+// sine (30 and 60 rad/s); a still platform takes the linear branch and must not divide by a
+// zero sine.
 TEST(Undistort, PoseAtSlerpsBetweenIntegrationSteps) {
-  for (const double rate : {0.0, 0.3, 5.0}) {
+  for (const double rate : {0.0, 0.3, 5.0, 30.0, 60.0}) {
     const ImuPropagation motion(NavState(), SpinningImu(rate, 0.2), 0.1, ImuNoiseParams());
     for (int k = 0; k < 40; ++k) {
       const double ta = k / 400.0, tb = (k + 1) / 400.0;
@@ -87,6 +90,24 @@ TEST(Undistort, PoseAtSlerpsBetweenIntegrationSteps) {
             << rate << " " << k << " " << u;
       }
     }
+  }
+}
+
+// The cursor walks the steps instead of searching them, for any order of times: it must give
+// PoseAt's very numbers, forwards, repeated, backwards and outside the interval.
+TEST(Undistort, CursorGivesPoseAtsNumbersInAnyOrder) {
+  const ImuPropagation motion(NavState(), SpinningImu(2.0, 0.2), 0.1, ImuNoiseParams());
+  std::vector<double> times;
+  for (int k = 0; k <= 300; ++k) times.push_back(k / 3000.0);  // forwards, 10 per step
+  times.insert(times.end(), {0.1, 0.1, 0.05, 0.0125, 0.0125, 0.09, -1.0, 0.03, 5.0, 0.02});
+  ImuPropagation::Cursor cursor(motion);
+  for (const double t : times) {
+    Eigen::Matrix3d R;
+    Eigen::Vector3d p;
+    cursor.PoseAt(t, &R, &p);
+    const Eigen::Isometry3d T = motion.PoseAt(t);
+    EXPECT_EQ(R, T.linear()) << t;
+    EXPECT_EQ(p, T.translation()) << t;
   }
 }
 
