@@ -37,7 +37,6 @@ DEFINE_string(out, "", "trajectory to write (TUM)");
 
 namespace {
 
-using ealio::ImuSample;
 using ealio::StampedPose;
 namespace eval = ealio::eval;
 namespace io = ealio::io;
@@ -50,20 +49,6 @@ double AccScale() {
   if (FLAGS_acc_unit == "g") return io::kStandardGravity;
   if (FLAGS_acc_unit == "m/s^2") return 1.0;
   throw UsageError("--acc_unit must be g or m/s^2, not \"" + FLAGS_acc_unit + "\"");
-}
-
-std::vector<ImuSample> ReadImu() {
-  io::BagReaderParams params;
-  params.lidar_topic.clear();
-  params.imu_topic = FLAGS_imu_topic;
-  params.imu_acc_scale = AccScale();
-  io::BagReader reader(FLAGS_bag, params);
-  std::vector<ImuSample> samples;
-  io::BagMessage msg;
-  while (reader.Next(&msg)) {
-    if (msg.kind == io::BagMessageKind::kImu) samples.push_back(msg.imu);
-  }
-  return samples;
 }
 
 eval::DeadReckoningParams ParamsFromFlags() {
@@ -84,7 +69,8 @@ int Run() {
   }
   const eval::DeadReckoningParams params = ParamsFromFlags();
   const std::vector<StampedPose> reference = io::ReadTum(FLAGS_ref);
-  const std::vector<StampedPose> track = eval::DeadReckon(ReadImu(), reference, params);
+  const std::vector<StampedPose> track = eval::DeadReckon(
+      io::ReadImuStream(FLAGS_bag, FLAGS_imu_topic, AccScale()), reference, params);
   io::WriteTum(FLAGS_out, track);
   std::cout << "wrote " << track.size() << " poses to " << FLAGS_out << "\n";
   return 0;

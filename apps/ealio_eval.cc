@@ -55,20 +55,6 @@ std::vector<StampedPose> ReadTrajectory(const std::string& path) {
   throw UsageError("--format must be tum or kitti, not \"" + FLAGS_format + "\"");
 }
 
-std::vector<StampedPose> ReadReferenceBag() {
-  io::BagReaderParams params;
-  params.lidar_topic.clear();
-  params.imu_topic.clear();
-  params.gt_topic = FLAGS_ref_topic;
-  io::BagReader reader(FLAGS_ref_bag, params);
-  std::vector<StampedPose> poses;
-  io::BagMessage msg;
-  while (reader.Next(&msg)) {
-    if (msg.kind == io::BagMessageKind::kPose) poses.push_back(msg.pose);
-  }
-  return poses;
-}
-
 eval::EvalParams ParamsFromFlags() {
   eval::EvalParams params;
   params.association.t_max_diff = FLAGS_t_max_diff;
@@ -92,8 +78,9 @@ int Run() {
   }
   const eval::EvalParams params = ParamsFromFlags();
   const std::vector<StampedPose> est = ReadTrajectory(FLAGS_est);
-  const std::vector<StampedPose> ref =
-      FLAGS_ref.empty() ? ReadReferenceBag() : ReadTrajectory(FLAGS_ref);
+  const std::vector<StampedPose> ref = FLAGS_ref.empty()
+                                           ? io::ReadPoseStream(FLAGS_ref_bag, FLAGS_ref_topic)
+                                           : ReadTrajectory(FLAGS_ref);
   if (ref.empty() && !FLAGS_ref_bag.empty()) {
     throw UsageError("no poses on " + FLAGS_ref_topic + " in " + FLAGS_ref_bag);
   }

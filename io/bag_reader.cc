@@ -145,4 +145,33 @@ bool BagReader::Next(BagMessage* msg) {
 const BagStats& BagReader::stats() const { return impl_->stats; }
 const std::vector<std::string>& BagReader::warnings() const { return impl_->warnings; }
 
+std::vector<ImuSample> ReadImuStream(const std::string& path, const std::string& topic,
+                                     double acc_scale) {
+  BagReaderParams params;
+  params.lidar_topic.clear();
+  params.imu_topic = topic;
+  params.imu_acc_scale = acc_scale;
+  BagReader reader(path, params);
+  std::vector<ImuSample> samples;
+  BagMessage msg;
+  while (reader.Next(&msg)) {
+    if (msg.kind == BagMessageKind::kImu) samples.push_back(msg.imu);
+  }
+  return samples;
+}
+
+std::vector<StampedPose> ReadPoseStream(const std::string& path, const std::string& topic) {
+  BagReaderParams params;
+  params.lidar_topic.clear();
+  params.imu_topic.clear();
+  params.gt_topic = topic;
+  BagReader reader(path, params);
+  std::vector<StampedPose> poses;
+  BagMessage msg;
+  while (reader.Next(&msg)) {
+    if (msg.kind == BagMessageKind::kPose) poses.push_back(msg.pose);
+  }
+  return poses;
+}
+
 }  // namespace ealio::io

@@ -73,4 +73,11 @@ class BagReader {
   std::unique_ptr<Impl> impl_;
 };
 
+// Every IMU sample of `topic` in `path`, in time order, the accelerometer times acc_scale;
+// and every geometry_msgs/PoseStamped of `topic`. For tools that want one stream whole (the
+// evaluation's reference, the dead-reckoning bound). Throw as BagReader does.
+std::vector<ImuSample> ReadImuStream(const std::string& path, const std::string& topic,
+                                     double acc_scale);
+std::vector<StampedPose> ReadPoseStream(const std::string& path, const std::string& topic);
+
 }  // namespace ealio::io

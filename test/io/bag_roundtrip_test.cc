@@ -91,6 +91,19 @@ TEST_P(BagRoundTrip, LivoxImuAndPosesComeBackEqualInTimeOrder) {
   EXPECT_TRUE(reader.warnings().empty());
 }
 
+TEST_P(BagRoundTrip, WholeStreamsOfOneTopic) {
+  const std::string path = TempPath("streams.bag");
+  WriteAll(path, GetParam());
+  const std::vector<ImuSample> imu = ReadImuStream(path, "/livox/imu", kStandardGravity);
+  ASSERT_EQ(imu.size(), 60u);
+  EXPECT_LT((imu[7].acc - MakeImu(kT0 + 0.035, 7).acc).norm(), 1e-9);
+  const std::vector<StampedPose> poses = ReadPoseStream(path, "/gt_poses");
+  ASSERT_EQ(poses.size(), 3u);
+  EXPECT_EQ(poses[2].p, Eigen::Vector3d(2, 4, -1));
+  EXPECT_THROW(ReadPoseStream(path, "/missing"), IoError);
+  EXPECT_THROW(ReadImuStream(TempPath("absent.bag"), "/livox/imu", 1.0), IoError);
+}
+
 TEST_P(BagRoundTrip, PointCloud2ComesBackEqual) {
   const std::string path = TempPath("pc2.bag");
   WriteAll(path, GetParam());
