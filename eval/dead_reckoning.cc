@@ -8,17 +8,17 @@
 #include <Eigen/Geometry>
 
 #include "eval/eval_error.h"
+#include "eval/validate.h"
 
 namespace ealio::eval {
 namespace {
 
-template <typename T, typename TimeOf>
-void CheckIncreasing(const std::vector<T>& items, TimeOf time_of, const std::string& what) {
-  for (std::size_t k = 0; k < items.size(); ++k) {
-    const double t = time_of(items[k]);
-    if (!std::isfinite(t) || (k > 0 && !(t > time_of(items[k - 1])))) {
+void CheckImuStamps(const std::vector<ImuSample>& imu) {
+  for (std::size_t k = 0; k < imu.size(); ++k) {
+    const double t = imu[k].time;
+    if (!std::isfinite(t) || (k > 0 && !(t > imu[k - 1].time))) {
       throw EvalError(EvalErrorCode::kBadTimestamps,
-                      what + ": stamp " + std::to_string(k) + " is not finite or not increasing");
+                      "IMU: stamp " + std::to_string(k) + " is not finite or not increasing");
     }
   }
 }
@@ -33,10 +33,8 @@ void CheckInputs(const std::vector<ImuSample>& imu, const std::vector<StampedPos
   if (reference.size() < 2) {
     throw EvalError(EvalErrorCode::kEmptyTrajectory, "the reference has fewer than two poses");
   }
-  CheckIncreasing(
-      imu, [](const ImuSample& s) { return s.time; }, "IMU");
-  CheckIncreasing(
-      reference, [](const StampedPose& p) { return p.time; }, "reference");
+  CheckImuStamps(imu);
+  ValidateTrajectory(reference, "reference");
   CheckFinite(params.bias_acc_start, "the start bias");
   if (params.bias_acc_end) CheckFinite(*params.bias_acc_end, "the end bias");
   CheckFinite(params.gravity, "the gravity");

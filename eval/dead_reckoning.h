@@ -34,7 +34,8 @@ struct DeadReckoningParams {
 // to each sample's time and the trapezoidal rule. Returns one pose per reference pose inside
 // the IMU's time span, with the reference's attitude and the dead-reckoned position. Throws
 // EvalError: kEmptyTrajectory (no IMU sample or fewer than two reference poses),
-// kBadTimestamps (stamps not finite or not increasing), kBadParameter (the IMU does not
+// kBadTimestamps (stamps not finite or not increasing), kBadPose (a reference pose that
+// ValidateTrajectory rejects), kBadParameter (the IMU does not
 // overlap the reference, or a bias, the gravity or the axis is not finite or the axis is 0, or
 // static_bias_seconds is negative or covers no IMU sample).
 std::vector<StampedPose> DeadReckon(const std::vector<ImuSample>& imu,

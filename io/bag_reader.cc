@@ -145,19 +145,30 @@ bool BagReader::Next(BagMessage* msg) {
 const BagStats& BagReader::stats() const { return impl_->stats; }
 const std::vector<std::string>& BagReader::warnings() const { return impl_->warnings; }
 
+namespace {
+
+// Every message's `member` of the `kind` the params select, in the reader's order.
+template <typename T>
+std::vector<T> ReadStream(const std::string& path, const BagReaderParams& params,
+                          BagMessageKind kind, T BagMessage::*member) {
+  BagReader reader(path, params);
+  std::vector<T> out;
+  BagMessage msg;
+  while (reader.Next(&msg)) {
+    if (msg.kind == kind) out.push_back(msg.*member);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<ImuSample> ReadImuStream(const std::string& path, const std::string& topic,
                                      double acc_scale) {
   BagReaderParams params;
   params.lidar_topic.clear();
   params.imu_topic = topic;
   params.imu_acc_scale = acc_scale;
-  BagReader reader(path, params);
-  std::vector<ImuSample> samples;
-  BagMessage msg;
-  while (reader.Next(&msg)) {
-    if (msg.kind == BagMessageKind::kImu) samples.push_back(msg.imu);
-  }
-  return samples;
+  return ReadStream(path, params, BagMessageKind::kImu, &BagMessage::imu);
 }
 
 std::vector<StampedPose> ReadPoseStream(const std::string& path, const std::string& topic) {
@@ -165,13 +176,7 @@ std::vector<StampedPose> ReadPoseStream(const std::string& path, const std::stri
   params.lidar_topic.clear();
   params.imu_topic.clear();
   params.gt_topic = topic;
-  BagReader reader(path, params);
-  std::vector<StampedPose> poses;
-  BagMessage msg;
-  while (reader.Next(&msg)) {
-    if (msg.kind == BagMessageKind::kPose) poses.push_back(msg.pose);
-  }
-  return poses;
+  return ReadStream(path, params, BagMessageKind::kPose, &BagMessage::pose);
 }
 
 }  // namespace ealio::io

@@ -41,13 +41,10 @@ PreparedScan ScanPreparation::Prepare(double time,
   const bool rotated = R != Eigen::Matrix3d::Identity();
   for (size_t i = 0; i < n; ++i) {
     b.points.push_back(T_imu_lidar_ * pre.points[i]);
-    if (rotated) {
-      b.covariances.push_back(R * pre.regularized_covariances[i] * R.transpose());
-      b.normals.push_back(R * normals[i].normal);
-    } else {
-      b.covariances.push_back(pre.regularized_covariances[i]);
-      b.normals.push_back(normals[i].normal);
-    }
+    const Eigen::Matrix3d& C = pre.regularized_covariances[i];
+    const Eigen::Vector3d& n_lidar = normals[i].normal;
+    b.covariances.push_back(rotated ? Eigen::Matrix3d(R * C * R.transpose()) : C);
+    b.normals.push_back(rotated ? Eigen::Vector3d(R * n_lidar) : n_lidar);
   }
   b.has_covariance = pre.has_covariance;
   out.map_points.reserve(pre.filtered.size());

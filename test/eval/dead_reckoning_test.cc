@@ -152,6 +152,9 @@ TEST(DeadReckoning, BadInputRaisesNamedErrors) {
   std::vector<StampedPose> later = ref;
   for (StampedPose& pose : later) pose.time += 100.0;
   ExpectRaises(imu, later, {}, EvalErrorCode::kBadParameter);
+  std::vector<StampedPose> nan_pose = ref;
+  nan_pose[3].p.y() = std::nan("");
+  ExpectRaises(imu, nan_pose, {}, EvalErrorCode::kBadPose);
   DeadReckoningParams zero_axis;
   zero_axis.axis = Eigen::Vector3d::Zero();
   ExpectRaises(imu, ref, zero_axis, EvalErrorCode::kBadParameter);
