@@ -31,6 +31,19 @@ class GicpTerm {
                          const Eigen::Vector3d& mu_map, const Eigen::Matrix3d& cov_map,
                          const Eigen::Matrix3d& R_world_imu_lin, const GicpParams& params = {});
 
+  // The same residual against a planar map Gaussian, keeping only its information along the
+  // plane's unit normal n_map: L = n n^T / sigma_n with sigma_n^2 = n^T Sigma n (Sigma the
+  // combined covariance above). A voxel mean says where its plane is, not where along the
+  // plane a scan point belongs: the full information (about 0.5 m^-2 along the plane under
+  // the (1e-3, 1, 1) regularisation) pulls every scan towards the voxel grid, and in a scene
+  // that does not constrain a direction (a tunnel's axis) that pull is all the LiDAR says
+  // along it. Throws like Create, and on a normal that is not unit length.
+  static GicpTerm CreateAlongNormal(const Eigen::Vector3d& p_body, const Eigen::Matrix3d& cov_body,
+                                    const Eigen::Vector3d& mu_map, const Eigen::Matrix3d& cov_map,
+                                    const Eigen::Vector3d& n_map,
+                                    const Eigen::Matrix3d& R_world_imu_lin,
+                                    const GicpParams& params = {});
+
   void Evaluate(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double* residual,
                 double* jacobian) const;
 

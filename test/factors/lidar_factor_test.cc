@@ -1,5 +1,6 @@
 // Jacobian and behaviour tests of the LiDAR residuals (GICP, point-to-plane, angle), each in
 // its per-point and batched shape.
+#include <cmath>
 #include <memory>
 #include <ostream>
 #include <random>
@@ -24,7 +25,7 @@ using testing::RandomRotation;
 using testing::RandomUnit;
 using testing::RandomVector;
 
-enum class Kind { kGicp, kPointToPlane, kAngleDot, kAngleCross };
+enum class Kind { kGicp, kGicpAlongNormal, kPointToPlane, kAngleDot, kAngleCross };
 
 template <class Term>
 std::vector<Term> RandomTerms(std::mt19937* rng, const Eigen::Matrix3d& R_lin, int n);
@@ -36,6 +37,17 @@ std::vector<GicpTerm> RandomTerms(std::mt19937* rng, const Eigen::Matrix3d& R_li
     terms.push_back(GicpTerm::Create(RandomVector(rng, 20.0), RandomCovariance(rng, 1e-4, 1e-2),
                                      RandomVector(rng, 20.0), RandomCovariance(rng, 1e-4, 1e-2),
                                      R_lin, GicpParams{1e-6, 0.7}));
+  }
+  return terms;
+}
+
+std::vector<GicpTerm> RandomAlongNormalTerms(std::mt19937* rng, const Eigen::Matrix3d& R_lin,
+                                             int n) {
+  std::vector<GicpTerm> terms;
+  for (int i = 0; i < n; ++i) {
+    terms.push_back(GicpTerm::CreateAlongNormal(
+        RandomVector(rng, 20.0), RandomCovariance(rng, 1e-4, 1e-2), RandomVector(rng, 20.0),
+        RandomCovariance(rng, 1e-4, 1e-2), RandomUnit(rng), R_lin, GicpParams{1e-6, 0.7}));
   }
   return terms;
 }
@@ -88,6 +100,9 @@ std::unique_ptr<ceres::CostFunction> MakeFactor(Kind kind, bool batched, std::mt
   switch (kind) {
     case Kind::kGicp:
       return Make<GicpTerm>(batched, rng, R_lin);
+    case Kind::kGicpAlongNormal:
+      if (batched) return std::make_unique<GicpBatchFactor>(RandomAlongNormalTerms(rng, R_lin, 5));
+      return std::make_unique<GicpFactor>(RandomAlongNormalTerms(rng, R_lin, 1).front());
     case Kind::kPointToPlane:
       return Make<PointToPlaneTerm>(batched, rng, R_lin);
     case Kind::kAngleDot:
@@ -139,18 +154,18 @@ TEST_P(LidarFactorTest, SeventhJacobianColumnIsZero) {
   for (int i = 0; i < f->num_residuals(); ++i) EXPECT_EQ(J[i * kPoseSize + 6], 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllFactors, LidarFactorTest,
-                         ::testing::Values(Case{Kind::kGicp, false, "Gicp"},
-                                           Case{Kind::kGicp, true, "GicpBatch"},
-                                           Case{Kind::kPointToPlane, false, "PointToPlane"},
-                                           Case{Kind::kPointToPlane, true, "PointToPlaneBatch"},
-                                           Case{Kind::kAngleDot, false, "AngleDot"},
-                                           Case{Kind::kAngleDot, true, "AngleDotBatch"},
-                                           Case{Kind::kAngleCross, false, "AngleCross"},
-                                           Case{Kind::kAngleCross, true, "AngleCrossBatch"}),
-                         [](const ::testing::TestParamInfo<Case>& info) {
-                           return info.param.name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    AllFactors, LidarFactorTest,
+    ::testing::Values(Case{Kind::kGicp, false, "Gicp"}, Case{Kind::kGicp, true, "GicpBatch"},
+                      Case{Kind::kGicpAlongNormal, false, "GicpAlongNormal"},
+                      Case{Kind::kGicpAlongNormal, true, "GicpAlongNormalBatch"},
+                      Case{Kind::kPointToPlane, false, "PointToPlane"},
+                      Case{Kind::kPointToPlane, true, "PointToPlaneBatch"},
+                      Case{Kind::kAngleDot, false, "AngleDot"},
+                      Case{Kind::kAngleDot, true, "AngleDotBatch"},
+                      Case{Kind::kAngleCross, false, "AngleCross"},
+                      Case{Kind::kAngleCross, true, "AngleCrossBatch"}),
+    [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
 // The check itself fails on a Jacobian that is slightly wrong (here the rotation part of the
 // point-to-plane Jacobian scaled by 1 + 1e-5), so the passing checks above mean something.
@@ -261,6 +276,123 @@ TEST(GicpTermTest, RejectsBadInput) {
   EXPECT_THROW(GicpTerm::Create(p, I, p, I * std::nan(""), I), std::invalid_argument);
   EXPECT_THROW(GicpTerm::Create(p, -I, p, -I, I, GicpParams{0.0, 1.0}), std::invalid_argument);
   EXPECT_THROW(GicpTerm::Create(p, I, p, I, I, GicpParams{1e-6, -1.0}), std::invalid_argument);
+}
+
+// The translation block of J^T J of one term at a random state.
+Eigen::Matrix3d TranslationInformation(const GicpTerm& term, std::mt19937* rng) {
+  const std::vector<double> pose = RandomPose(rng);
+  double r[3];
+  Eigen::Matrix<double, 3, kPoseSize, Eigen::RowMajor> J;
+  term.Evaluate(PoseRotation(pose.data()).toRotationMatrix(), PosePosition(pose.data()), r,
+                J.data());
+  const Eigen::Matrix3d J_t = J.block<3, 3>(0, kPos);
+  return J_t.transpose() * J_t;
+}
+
+TEST(GicpTermTest, AlongNormalHasNoInformationAlongThePlane) {
+  std::mt19937 rng(5);
+  const Eigen::Matrix3d R = RandomRotation(&rng).toRotationMatrix();
+  const Eigen::Vector3d n = RandomUnit(&rng);
+  // The plane-regularised covariances of two planes of normal n, as the map and VSCE make them.
+  const Eigen::Matrix3d plane = Eigen::Matrix3d::Identity() - (1.0 - 1e-3) * n * n.transpose();
+  const Eigen::Matrix3d cb = R.transpose() * plane * R;
+  const GicpParams params{1e-6, 1.0};
+  const Eigen::Vector3d p = RandomVector(&rng, 10.0), mu = RandomVector(&rng, 10.0);
+  const Eigen::Matrix3d H_full =
+      TranslationInformation(GicpTerm::Create(p, cb, mu, plane, R, params), &rng);
+  const Eigen::Matrix3d H_normal =
+      TranslationInformation(GicpTerm::CreateAlongNormal(p, cb, mu, plane, n, R, params), &rng);
+  const Eigen::Vector3d in_plane = n.unitOrthogonal(), in_plane2 = n.cross(in_plane);
+  // The full term's information along the plane: 1 / (1 + 1 + eps) m^-2.
+  EXPECT_NEAR(in_plane.dot(H_full * in_plane), 0.5, 1e-5);
+  EXPECT_NEAR(in_plane.dot(H_normal * in_plane), 0.0, 1e-9);
+  EXPECT_NEAR(in_plane2.dot(H_normal * in_plane2), 0.0, 1e-9);
+  // Along the normal both carry the same information, 1 / (2e-3 + eps).
+  EXPECT_NEAR(n.dot(H_normal * n), n.dot(H_full * n), 1e-6 * n.dot(H_full * n));
+  EXPECT_NEAR(n.dot(H_normal * n), 1.0 / (2e-3 + 1e-6), 1e-3);
+}
+
+TEST(GicpTermTest, AlongNormalResidualIsTheNormalOffset) {
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const GicpTerm term =
+      GicpTerm::CreateAlongNormal(Eigen::Vector3d(1, 2, 3), 0.5 * I, Eigen::Vector3d::Zero(),
+                                  0.5 * I, Eigen::Vector3d::UnitZ(), I, {0.0, 1.0});
+  double r[3];
+  term.Evaluate(I, Eigen::Vector3d::Zero(), r, nullptr);
+  EXPECT_NEAR(r[0], 0.0, 1e-12);
+  EXPECT_NEAR(r[1], 0.0, 1e-12);
+  EXPECT_NEAR(r[2], 3.0, 1e-12);  // unit variance along z: the plain offset along the normal
+  EXPECT_THROW(GicpTerm::CreateAlongNormal(Eigen::Vector3d::Ones(), I, Eigen::Vector3d::Zero(), I,
+                                           Eigen::Vector3d(0, 0, 2), I),
+               std::invalid_argument);
+}
+
+// A tunnel-like mask: the residuals must not see translation along d.
+std::shared_ptr<TranslationMask> MaskAlong(const Eigen::Vector3d& d,
+                                           const Eigen::Vector3d& anchor) {
+  auto mask = std::make_shared<TranslationMask>();
+  mask->Set({d}, anchor);
+  return mask;
+}
+
+TEST(TranslationMaskTest, MaskedFactorsJacobiansMatchNumeric) {
+  std::mt19937 rng(21);
+  PoseManifold manifold;
+  for (int trial = 0; trial < 50; ++trial) {
+    const std::vector<double> pose = RandomPose(&rng);
+    const Eigen::Matrix3d R_lin = PoseRotation(pose.data()).toRotationMatrix();
+    const auto mask = MaskAlong(RandomUnit(&rng), RandomVector(&rng, 5.0));
+    const GicpBatchFactor gicp(RandomTerms<GicpTerm>(&rng, R_lin, 4), mask);
+    const PointFactor<PointToPlaneTerm> plane(RandomTerms<PointToPlaneTerm>(&rng, R_lin, 1).front(),
+                                              mask);
+    for (const ceres::CostFunction* f : {static_cast<const ceres::CostFunction*>(&gicp),
+                                         static_cast<const ceres::CostFunction*>(&plane)}) {
+      const auto report = CheckJacobians(*f, {&manifold}, {pose});
+      ASSERT_TRUE(report.evaluated) << report.log;
+      EXPECT_LT(report.max_relative_error, 1e-6) << "trial " << trial << "\n" << report.log;
+    }
+  }
+}
+
+TEST(TranslationMaskTest, MaskedFactorIgnoresTranslationAlongTheMask) {
+  std::mt19937 rng(22);
+  std::vector<double> pose = RandomPose(&rng);
+  const Eigen::Matrix3d R_lin = PoseRotation(pose.data()).toRotationMatrix();
+  const Eigen::Vector3d d = RandomUnit(&rng);
+  const auto mask = MaskAlong(d, PosePosition(pose.data()));
+  const GicpBatchFactor masked(RandomTerms<GicpTerm>(&rng, R_lin, 6), mask);
+  const int n = masked.num_residuals();
+  std::vector<double> r0(n), r1(n), J(n * kPoseSize);
+  const double* params[] = {pose.data()};
+  double* jacs[] = {J.data()};
+  ASSERT_TRUE(masked.Evaluate(params, r0.data(), jacs));
+  for (int k = 0; k < 3; ++k) pose[k] += 0.7 * d(k);  // slide along the masked direction
+  ASSERT_TRUE(masked.Evaluate(params, r1.data(), nullptr));
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(r0[i], r1[i], 1e-9);
+  // J_t d = 0: no information along d.
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d row(J[i * kPoseSize + kPos], J[i * kPoseSize + kPos + 1],
+                              J[i * kPoseSize + kPos + 2]);
+    EXPECT_NEAR(row.dot(d), 0.0, 1e-9);
+  }
+  // Inactive, the same factor sees the slide.
+  mask->active = false;
+  ASSERT_TRUE(masked.Evaluate(params, r1.data(), nullptr));
+  double moved = 0.0;
+  for (int i = 0; i < n; ++i) moved += std::abs(r1[i] - r0[i]);
+  EXPECT_GT(moved, 1e-3);
+}
+
+TEST(TranslationMaskTest, SetOrthonormalisesAndSkipsRepeats) {
+  TranslationMask mask;
+  mask.Set({Eigen::Vector3d::UnitX(), Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(1, 1, 0)},
+           Eigen::Vector3d::Zero());
+  EXPECT_TRUE(mask.active);
+  const Eigen::Matrix3d expected = Eigen::Vector3d::UnitZ() * Eigen::Vector3d::UnitZ().transpose();
+  EXPECT_LT((mask.projector - expected).norm(), 1e-12);
+  mask.Set({}, Eigen::Vector3d::Zero());
+  EXPECT_FALSE(mask.active);
+  EXPECT_LT((mask.projector - Eigen::Matrix3d::Identity()).norm(), 1e-15);
 }
 
 TEST(PointToPlaneTermTest, ResidualIsSignedDistanceTimesWeight) {
