@@ -37,10 +37,14 @@ imu:                             # continuous-time noise densities (Xsens MTi-68
   gyro_range: 7.0                # rad/s; Xsens MTi-680G: 16 g, 400 deg/s
 
 init:                            # static initialisation
-  duration: 1.0                  # s of still data averaged for gravity and gyro bias
+  duration: 1.0                  # s of still data at least, averaged for gravity and gyro bias
   max_acc_std: 0.2               # m/s^2; more means the platform moves
   max_gyro_std: 0.05             # rad/s
   gravity_tolerance: 0.5         # m/s^2; a larger mismatch is a unit error
+  max_duration: 10.0             # s; the average goes on while the platform stays still (at most
+                                 # duration: a fixed window)
+  onset_sigma: 6.0               # motion onset: a 0.2 s chunk whose mean leaves the still average by
+                                 # this many standard errors, or whose noise grows this many times
 
 preprocess:
   min_range: 1.0                 # m; the blind zone
@@ -66,7 +70,7 @@ correspondence:
   plane_k: 5                     # neighbours a plane is fitted to
   plane_radius: 0.5              # m
   plane_max_residual: 0.1        # m
-  plane_max_voxel_angle_deg: 0.0  # the fit must agree this close with its voxel's plane (0: off)
+  plane_max_voxel_angle_deg: 0.0 # the fit must agree this close with its voxel's plane (0: off)
 
 estimator:
   mode: full                     # baseline | angle | full (the paper's ablation)
@@ -78,15 +82,18 @@ estimator:
   use_point_to_plane: true
   gicp_epsilon: 1.0e-6           # m^2
   gicp_weight: 1.0
+  gicp_along_normal_planarity: 2.0 # a GICP target voxel at least this planar constrains along
+                                 # its normal only (a voxel mean is no correspondence along its
+                                 # plane); above 1: full GICP information everywhere
   point_to_plane_weight: 20.0    # 1/sigma
   angle_type: paper              # paper (1 - u.d2, eq. 3) | cross (u x d2)
   angle_weight: 20.0
   gicp_loss: {type: none, scale: 1.0}            # none | huber | cauchy
   point_to_plane_loss: {type: none, scale: 1.0}
   angle_loss: {type: none, scale: 1.0}
-  max_point_to_plane_distance: 0.5   # m
-  max_gicp_distance: 1.0             # m
-  max_normal_angle_deg: 30.0         # scan vs map normal for an angle residual
+  max_point_to_plane_distance: 0.5 # m
+  max_gicp_distance: 1.0         # m
+  max_normal_angle_deg: 30.0     # scan vs map normal for an angle residual
   min_correspondences: 50
   init_position_sigma: 1.0e-3
   init_attitude_sigma: 1.0e-2
@@ -94,6 +101,21 @@ estimator:
   init_velocity_sigma: 0.05
   init_acc_bias_sigma: 0.1
   init_gyro_bias_sigma: 5.0e-3
+
+weak_directions:                 # translation the scan's LiDAR residuals hardly constrain
+  enabled: false                 # mask it out of them: along it the state comes from the IMU alone
+  max_condition: 100.0           # weak: an eigenvalue of H_tt below lambda_max / this
+  release_condition: 10.0        # a masked direction stays masked until its information
+                                 # exceeds lambda_max / this
+
+zero_velocity:                   # zero-velocity updates while the IMU shows the platform still
+  enabled: false                 # reported per scan in scans.csv (still)
+  max_acc_std: 0.05              # m/s^2 over the scan, every axis
+  max_gyro_std: 0.01             # rad/s over the scan, every axis
+  max_gyro_rate: 0.01            # rad/s, |mean angular rate - gyroscope bias|
+  max_gravity_deviation: 0.1     # m/s^2, | |mean specific force| - gravity |
+  min_samples: 8                 # IMU samples a scan needs to be called still
+  velocity_sigma: 0.005          # m/s, the zero-velocity factor's standard deviation
 
 degeneracy:                      # the paper's eqs. (10)-(15)
   alpha: 0.5                     # rotation vs translation in s_struct
@@ -113,6 +135,15 @@ map_update:                      # the degeneracy-guided voxel update (mode full
   protect_confidence: 0.80
   protect_margin: 0.10
   max_consecutive_gated: 10      # then one scan is inserted anyway (0: never)
+  policy: paper                  # paper (s_deg < tau_global gates the scan) | uncertainty (gates where
+                                 # the pose's standard deviation, translation or rotation times
+                                 # the lever, exceeds uncertainty_fraction of map.voxel_size) |
+                                 # direction_aware (every scan enters; while it is weak along a
+                                 # translation direction only points on surfaces parallel to it)
+  uncertainty_fraction: 0.1      # uncertainty: of map.voxel_size
+  uncertainty_lever: 10.0        # m; uncertainty: a rotation error's reach
+  direction_max_condition: 100.0 # direction_aware: kappa_t above this makes its direction weak
+  direction_max_normal_cos: 0.259 # direction_aware: |normal . d| at most this (75 deg) enters
 
 guard:                           # divergence guard: a state out of these bounds is not kept;
                                  # the map is cleared and odometry restarts from the last

@@ -111,7 +111,24 @@ DegeneracyAssessment AssessDegeneracy(const Eigen::Matrix<double, 6, 6>& hessian
   } else {
     a.s_deg = a.s_struct;
   }
+  PoseUncertainty(hessian, params.epsilon, &a.sigma_translation, &a.sigma_rotation);
   return a;
+}
+
+void PoseUncertainty(const Eigen::Matrix<double, 6, 6>& hessian, double epsilon,
+                     double* sigma_translation, double* sigma_rotation) {
+  *sigma_translation = *sigma_rotation = std::numeric_limits<double>::infinity();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(hessian);
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues()(0) > epsilon)) return;
+  const Eigen::Matrix<double, 6, 6> covariance = eig.eigenvectors() *
+                                                 eig.eigenvalues().cwiseInverse().asDiagonal() *
+                                                 eig.eigenvectors().transpose();
+  const auto largest = [&](int offset) {
+    const Eigen::Matrix3d block = covariance.block<3, 3>(offset, offset);
+    return std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(block).eigenvalues()(2));
+  };
+  *sigma_translation = largest(kPos);
+  *sigma_rotation = largest(kRot);
 }
 
 }  // namespace ealio::degeneracy

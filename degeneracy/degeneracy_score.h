@@ -28,6 +28,7 @@
 // under the default every score in this file reads "1 = well constrained".
 #pragma once
 
+#include <limits>
 #include <optional>
 
 #include <Eigen/Core>
@@ -81,7 +82,19 @@ struct DegeneracyAssessment {
   // s_deg = s_struct (eq. 15 with gamma = 1), since there is no angle evidence to fuse.
   std::optional<double> s_angle;
   double s_deg = 0.0;  // eq. (15)
+  // ealio's uncertainty-aware reading of the same H (not in the paper): the standard deviation
+  // of the pose error along its worst translation direction (m) and about its worst rotation
+  // axis (rad), from the covariance H^-1 of the residuals' own noise model. Scale-aware where
+  // kappa is not: a scan with one weaker but still metre-tight axis scores well, a really lost
+  // one does not. +inf when H is singular.
+  double sigma_translation = std::numeric_limits<double>::infinity();
+  double sigma_rotation = std::numeric_limits<double>::infinity();
 };
+
+// The two standard deviations above from a symmetric 6x6 H in [dp, dtheta] order; +inf when
+// H's smallest eigenvalue is below epsilon.
+void PoseUncertainty(const Eigen::Matrix<double, 6, 6>& hessian, double epsilon,
+                     double* sigma_translation, double* sigma_rotation);
 
 // Eqs. (10)-(15) on the 6x6 tangent Hessian of the newest pose. Throws DegeneracyError if H is
 // not finite or not symmetric, if e_theta_bar is invalid, or if params are out of range.

@@ -1,5 +1,7 @@
 #include "degeneracy/map_update_policy.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "degeneracy/degeneracy_error.h"
@@ -10,6 +12,12 @@ namespace {
 void RequireUnit(double value, const std::string& name) {
   if (!(value >= 0.0 && value <= 1.0)) {
     throw DegeneracyError(name + " = " + std::to_string(value) + " is outside [0, 1]");
+  }
+}
+
+void RequirePositive(double value, const std::string& name) {
+  if (!std::isfinite(value) || !(value > 0.0)) {
+    throw DegeneracyError(name + " = " + std::to_string(value) + " must be finite and positive");
   }
 }
 
@@ -40,6 +48,52 @@ MapUpdatePolicy::MapUpdatePolicy(const MapUpdateParams& params) : params_(params
   RequireUnit(params.beta, "MapUpdateParams.beta");
   RequireUnit(params.protect_confidence, "MapUpdateParams.protect_confidence");
   RequireUnit(params.protect_margin, "MapUpdateParams.protect_margin");
+  RequirePositive(params.uncertainty_fraction, "MapUpdateParams.uncertainty_fraction");
+  RequirePositive(params.uncertainty_lever, "MapUpdateParams.uncertainty_lever");
+  RequirePositive(params.voxel_size, "MapUpdateParams.voxel_size");
+  RequirePositive(params.direction_max_condition - 1.0,
+                  "MapUpdateParams.direction_max_condition (> 1)");
+  RequireUnit(params.direction_max_normal_cos, "MapUpdateParams.direction_max_normal_cos");
+}
+
+bool MapUpdatePolicy::FrameAccepted(const DegeneracyAssessment& a) const {
+  if (params_.mode == MapUpdateMode::kPlain) return true;
+  switch (params_.policy) {
+    case GatePolicy::kPaper:
+      return FrameAccepted(a.s_deg);
+    case GatePolicy::kUncertainty: {
+      const double error =
+          std::max(a.sigma_translation, a.sigma_rotation * params_.uncertainty_lever);
+      return error <= params_.uncertainty_fraction * params_.voxel_size;
+    }
+    case GatePolicy::kDirectionAware:
+      return true;
+  }
+  return true;
+}
+
+std::vector<Eigen::Vector3d> MapUpdatePolicy::WeakDirections(const DegeneracyAssessment& a) const {
+  if (params_.mode == MapUpdateMode::kPlain || params_.policy != GatePolicy::kDirectionAware ||
+      !(a.translation.kappa > params_.direction_max_condition)) {
+    return {};
+  }
+  return {a.translation.weakest_direction};
+}
+
+std::vector<std::uint8_t> MapUpdatePolicy::InsertablePoints(
+    const std::vector<Eigen::Vector3d>& normals_world, const std::vector<std::uint8_t>& has_normal,
+    const std::vector<Eigen::Vector3d>& weak) const {
+  std::vector<std::uint8_t> ok(normals_world.size(), 1);
+  if (weak.empty()) return ok;
+  for (size_t i = 0; i < normals_world.size(); ++i) {
+    bool independent = i < has_normal.size() && has_normal[i];
+    for (const Eigen::Vector3d& d : weak) {
+      if (!independent) break;
+      independent = std::abs(normals_world[i].dot(d)) <= params_.direction_max_normal_cos;
+    }
+    ok[i] = independent;
+  }
+  return ok;
 }
 
 bool MapUpdatePolicy::FrameAccepted(double s_deg) const {
@@ -51,7 +105,8 @@ bool MapUpdatePolicy::FrameAccepted(double s_deg) const {
 VoxelVerdict MapUpdatePolicy::Decide(const std::optional<double>& existing_confidence,
                                      double s_deg) const {
   if (existing_confidence) RequireUnit(*existing_confidence, "voxel confidence");
-  if (!FrameAccepted(s_deg)) {
+  RequireUnit(s_deg, "s_deg");
+  if (params_.policy == GatePolicy::kPaper && !FrameAccepted(s_deg)) {
     return {VoxelVerdict::Action::kRefuse, existing_confidence.value_or(0.0)};
   }
   // A new voxel, or the fresh voxel that replaces a collided one: q_v = s_deg.

@@ -29,7 +29,11 @@
 // RecommendedMapUpdateParams gives consistent thresholds for each mapping.
 #pragma once
 
+#include <cstdint>
 #include <optional>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "degeneracy/degeneracy_score.h"
 
@@ -37,12 +41,33 @@ namespace ealio::degeneracy {
 
 enum class MapUpdateMode { kPlain, kDegeneracyAware };
 
+// Which scans, and which of their points, the degeneracy-aware update lets in:
+//   kPaper           eq. (16): the scan enters when s_deg >= tau_global, whole or not at all.
+//   kUncertainty     the scan enters when the pose's expected error (DegeneracyAssessment's
+//                    sigmas: translation, and rotation times uncertainty_lever) is at most
+//                    uncertainty_fraction of the map's voxel size. Unlike a condition number
+//                    it tells a well-observed scan with one weaker axis from a lost one.
+//   kDirectionAware  every scan enters, but while the scan is weak along a translation
+//                    direction d (kappa_t > direction_max_condition, d its weakest direction)
+//                    only the points whose surface normal is perpendicular to d (within
+//                    direction_max_normal_cos) do: their place on their surface does not
+//                    depend on the error along d. The map keeps growing where the paper's
+//                    gate starves it.
+// Voxel confidence (eq. 17) and protection apply under all three.
+enum class GatePolicy { kPaper, kUncertainty, kDirectionAware };
+
 struct MapUpdateParams {
   MapUpdateMode mode = MapUpdateMode::kDegeneracyAware;
   double tau_global = 0.56;          // eq. (16)
   double beta = 0.8;                 // eq. (17): weight kept by the old confidence
   double protect_confidence = 0.80;  // a voxel at or above this is protected ...
   double protect_margin = 0.10;      // ... from scans scoring more than this below it
+  GatePolicy policy = GatePolicy::kPaper;
+  double uncertainty_fraction = 0.1;        // kUncertainty: of voxel_size
+  double uncertainty_lever = 10.0;          // m; kUncertainty: a rotation error's reach
+  double voxel_size = 0.5;                  // m, the map's (the config copies map.voxel_size)
+  double direction_max_condition = 100.0;   // kDirectionAware
+  double direction_max_normal_cos = 0.259;  // kDirectionAware: cos(75 deg)
 };
 
 struct VoxelVerdict {
@@ -69,10 +94,22 @@ class MapUpdatePolicy {
   // Eq. (16): whether a scan with this score may enter the map at all. Always true in plain
   // mode. Throws DegeneracyError if s_deg is not in [0, 1].
   bool FrameAccepted(double s_deg) const;
+  // The gate of the configured policy (see GatePolicy); eq. (16) under kPaper.
+  bool FrameAccepted(const DegeneracyAssessment& assessment) const;
+  // kDirectionAware: the world directions along which the scan's points must be independent
+  // of the pose error; empty when the scan is not weak or under the other policies.
+  std::vector<Eigen::Vector3d> WeakDirections(const DegeneracyAssessment& assessment) const;
+  // Per point, 1 when it may enter: its normal (world frame, valid where has_normal) is
+  // within direction_max_normal_cos of perpendicular to every weak direction. All 1 for no
+  // weak direction; a point without a normal cannot show it is safe and is withheld.
+  std::vector<std::uint8_t> InsertablePoints(const std::vector<Eigen::Vector3d>& normals_world,
+                                             const std::vector<std::uint8_t>& has_normal,
+                                             const std::vector<Eigen::Vector3d>& weak) const;
 
   // The verdict for one voxel touched by a scan: existing_confidence is the voxel's q_v, or empty
-  // for a voxel about to be created (including a collision replacement). Refuses everything of
-  // a gated scan, so a decider that calls only Decide is enough. Throws DegeneracyError if
+  // for a voxel about to be created (including a collision replacement). Under kPaper it
+  // refuses everything of a scan eq. (16) gates, so a decider that calls only Decide is
+  // enough; under the other policies the caller applies the gate first. Throws DegeneracyError if
   // s_deg or the confidence is not in [0, 1].
   VoxelVerdict Decide(const std::optional<double>& existing_confidence, double s_deg) const;
 

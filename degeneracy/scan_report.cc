@@ -32,7 +32,7 @@ ScanDegeneracyReport MakeScanReport(const DegeneracyAssessment& assessment, bool
 std::string ScanReportCsvHeader() {
   return "kappa_r,kappa_t,s_r,s_t,s_struct,s_angle,s_deg,weak_rot_x,weak_rot_y,weak_rot_z,"
          "weak_pos_x,weak_pos_y,weak_pos_z,gated,voxels_created,voxels_updated,"
-         "voxels_replaced,voxels_refused";
+         "voxels_replaced,voxels_refused,sigma_t_m,sigma_r_deg,points_withheld";
 }
 
 std::string ScanReportCsvRow(const ScanDegeneracyReport& report) {
@@ -49,6 +49,8 @@ std::string ScanReportCsvRow(const ScanDegeneracyReport& report) {
                 report.voxels_refused}) {
     row += "," + std::to_string(n);
   }
+  row += "," + Real(a.sigma_translation) + "," + Real(a.sigma_rotation * 180.0 / M_PI) + "," +
+         std::to_string(report.points_withheld);
   return row;
 }
 

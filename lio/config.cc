@@ -70,6 +70,8 @@ void ReadImu(YamlReader& r, OdometryParams* p) {
   r.Read("imu.gyro_range", &p->imu_gyro_range);
   p->init.gravity = p->imu.gravity;
   r.Read("init.duration", &p->init.duration);
+  r.Read("init.max_duration", &p->init.max_duration);
+  r.Read("init.onset_sigma", &p->init.onset_sigma);
   r.Read("init.max_acc_std", &p->init.max_acc_std);
   r.Read("init.max_gyro_std", &p->init.max_gyro_std);
   r.Read("init.gravity_tolerance", &p->init.gravity_tolerance);
@@ -113,6 +115,7 @@ void ReadEstimator(YamlReader& r, OdometryParams* p) {
   r.Read("estimator.use_point_to_plane", &e.use_point_to_plane);
   r.Read("estimator.gicp_epsilon", &e.gicp.epsilon);
   r.Read("estimator.gicp_weight", &e.gicp.weight);
+  r.Read("estimator.gicp_along_normal_planarity", &e.gicp_along_normal_planarity);
   r.Read("estimator.point_to_plane_weight", &e.point_to_plane_weight);
   std::string angle;
   if (r.ReadChoice("estimator.angle_type", {"paper", "cross"}, &angle)) {
@@ -132,7 +135,31 @@ void ReadEstimator(YamlReader& r, OdometryParams* p) {
   r.Read("estimator.init_yaw_sigma", &e.init_yaw_sigma);
   r.Read("estimator.init_velocity_sigma", &e.init_velocity_sigma);
   r.Read("estimator.init_acc_bias_sigma", &e.init_acc_bias_sigma);
+  r.Read("weak_directions.enabled", &e.weak_directions.enabled);
+  r.Read("weak_directions.max_condition", &e.weak_directions.max_condition);
+  r.Read("weak_directions.release_condition", &e.weak_directions.release_condition);
+  ZeroVelocityParams& z = p->zero_velocity;
+  r.Read("zero_velocity.enabled", &z.enabled);
+  r.Read("zero_velocity.max_acc_std", &z.max_acc_std);
+  r.Read("zero_velocity.max_gyro_std", &z.max_gyro_std);
+  r.Read("zero_velocity.max_gyro_rate", &z.max_gyro_rate);
+  r.Read("zero_velocity.max_gravity_deviation", &z.max_gravity_deviation);
+  r.Read("zero_velocity.min_samples", &z.min_samples);
+  r.Read("zero_velocity.velocity_sigma", &z.velocity_sigma);
   r.Read("estimator.init_gyro_bias_sigma", &e.init_gyro_bias_sigma);
+}
+
+void ReadGatePolicy(YamlReader& r, degeneracy::MapUpdateParams* m) {
+  std::string policy;
+  if (r.ReadChoice("map_update.policy", {"paper", "uncertainty", "direction_aware"}, &policy)) {
+    m->policy = policy == "paper"         ? degeneracy::GatePolicy::kPaper
+                : policy == "uncertainty" ? degeneracy::GatePolicy::kUncertainty
+                                          : degeneracy::GatePolicy::kDirectionAware;
+  }
+  r.Read("map_update.uncertainty_fraction", &m->uncertainty_fraction);
+  r.Read("map_update.uncertainty_lever", &m->uncertainty_lever);
+  r.Read("map_update.direction_max_condition", &m->direction_max_condition);
+  r.Read("map_update.direction_max_normal_cos", &m->direction_max_normal_cos);
 }
 
 void ReadDegeneracy(YamlReader& r, OdometryParams* p) {
@@ -155,6 +182,7 @@ void ReadDegeneracy(YamlReader& r, OdometryParams* p) {
   r.Read("map_update.protect_confidence", &p->map_update.protect_confidence);
   r.Read("map_update.protect_margin", &p->map_update.protect_margin);
   r.Read("map_update.max_consecutive_gated", &p->max_consecutive_gated);
+  ReadGatePolicy(r, &p->map_update);
 }
 
 void ReadGuard(YamlReader& r, GuardParams* g) {
@@ -183,6 +211,7 @@ Config FromReader(YamlReader& r) {
   ReadMapping(r, &c.odometry);
   ReadEstimator(r, &c.odometry);
   ReadDegeneracy(r, &c.odometry);
+  c.odometry.map_update.voxel_size = c.odometry.map.voxel_size;
   ReadGuard(r, &c.odometry.guard);
   r.CheckAllKeysUsed();
   ApplyMode(c.odometry.estimator.mode, &c.odometry);

@@ -1,5 +1,6 @@
 #include "lio/imu_initializer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -7,50 +8,96 @@
 namespace ealio::lio {
 namespace {
 
-double MaxAxisStd(const std::vector<Eigen::Vector3d>& v, const Eigen::Vector3d& mean) {
-  Eigen::Vector3d var = Eigen::Vector3d::Zero();
-  for (const auto& x : v) var += (x - mean).cwiseAbs2();
-  return std::sqrt(var.maxCoeff() / std::max<size_t>(1, v.size()));
-}
+// Samples per motion-onset test: long enough for a mean, short enough to stop near the onset.
+constexpr double kChunkSeconds = 0.2;
 
 }  // namespace
 
-std::optional<ImuInitResult> ImuInitializer::Add(const ImuSample& sample) {
-  window_.push_back(sample);
-  if (window_.back().time - window_.front().time < params_.duration) return std::nullopt;
-
-  std::vector<Eigen::Vector3d> acc, gyro;
-  Eigen::Vector3d acc_mean = Eigen::Vector3d::Zero(), gyro_mean = Eigen::Vector3d::Zero();
-  for (const ImuSample& s : window_) {
-    acc.push_back(s.acc);
-    gyro.push_back(s.gyro);
-    acc_mean += s.acc / window_.size();
-    gyro_mean += s.gyro / window_.size();
+ImuInitializer::Stats ImuInitializer::StatsOf(std::vector<ImuSample>::const_iterator begin,
+                                              std::vector<ImuSample>::const_iterator end) {
+  const double n = static_cast<double>(std::max<std::ptrdiff_t>(1, end - begin));
+  Stats s{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+          Eigen::Vector3d::Zero()};
+  for (auto it = begin; it != end; ++it) {
+    s.acc_mean += it->acc / n;
+    s.gyro_mean += it->gyro / n;
   }
-  const double acc_std = MaxAxisStd(acc, acc_mean), gyro_std = MaxAxisStd(gyro, gyro_mean);
+  for (auto it = begin; it != end; ++it) {
+    s.acc_std += (it->acc - s.acc_mean).cwiseAbs2() / n;
+    s.gyro_std += (it->gyro - s.gyro_mean).cwiseAbs2() / n;
+  }
+  s.acc_std = s.acc_std.cwiseSqrt();
+  s.gyro_std = s.gyro_std.cwiseSqrt();
+  return s;
+}
+
+bool ImuInitializer::SettleFirstWindow(double now) {
+  const Stats s = StatsOf(window_.begin(), window_.end());
+  const double acc_std = s.acc_std.maxCoeff(), gyro_std = s.gyro_std.maxCoeff();
   if (acc_std > params_.max_acc_std || gyro_std > params_.max_gyro_std) {
     std::ostringstream why;
-    why << "IMU not still at t=" << sample.time << " (acc std " << acc_std << " m/s^2, gyro std "
+    why << "IMU not still at t=" << now << " (acc std " << acc_std << " m/s^2, gyro std "
         << gyro_std << " rad/s); initialisation window restarted";
     last_rejection_ = why.str();
     window_.clear();
-    return std::nullopt;
+    return false;
   }
-  if (std::abs(acc_mean.norm() - params_.gravity) > params_.gravity_tolerance) {
+  if (std::abs(s.acc_mean.norm() - params_.gravity) > params_.gravity_tolerance) {
     std::ostringstream why;
-    why << "mean specific force at rest is " << acc_mean.norm() << " m/s^2, expected "
+    why << "mean specific force at rest is " << s.acc_mean.norm() << " m/s^2, expected "
         << params_.gravity
         << ": check the IMU acceleration unit (input.imu_acc_unit: g or m/s2) in the config";
     throw std::runtime_error(why.str());
   }
+  return true;
+}
+
+bool ImuInitializer::ChunkShowsMotion() const {
+  const auto split = window_.begin() + static_cast<std::ptrdiff_t>(chunk_begin_);
+  const Stats still = StatsOf(window_.begin(), split), chunk = StatsOf(split, window_.end());
+  const double n_still = static_cast<double>(chunk_begin_);
+  const double n_chunk = static_cast<double>(window_.size() - chunk_begin_);
+  const double k = params_.onset_sigma, se = std::sqrt(1.0 / n_still + 1.0 / n_chunk);
+  // A floor under the noise: a quantised or noise-free stream must not read any change as
+  // motion, nor a change of a few micro-g.
+  const Eigen::Vector3d acc_noise = still.acc_std.cwiseMax(1e-4);
+  const Eigen::Vector3d gyro_noise = still.gyro_std.cwiseMax(1e-5);
+  const bool mean_moved =
+      ((chunk.acc_mean - still.acc_mean).array().abs() > k * se * acc_noise.array()).any() ||
+      ((chunk.gyro_mean - still.gyro_mean).array().abs() > k * se * gyro_noise.array()).any();
+  const bool noise_grew = (chunk.acc_std.array() > k * acc_noise.array()).any() ||
+                          (chunk.gyro_std.array() > k * gyro_noise.array()).any();
+  return mean_moved || noise_grew;
+}
+
+ImuInitResult ImuInitializer::Finish(size_t still_samples) const {
+  const auto end = window_.begin() + static_cast<std::ptrdiff_t>(still_samples);
+  const Stats s = StatsOf(window_.begin(), end);
   ImuInitResult out;
-  out.samples = static_cast<int>(window_.size());
-  out.state.time = window_.back().time;
+  out.samples = static_cast<int>(still_samples);
+  out.state.time = window_[still_samples - 1].time;
   // At rest the specific force points up: rotate it onto +z (the yaw is unobservable: 0).
   out.state.q_world_imu =
-      Eigen::Quaterniond::FromTwoVectors(acc_mean.normalized(), Eigen::Vector3d::UnitZ());
-  out.state.bias_gyro = gyro_mean;
+      Eigen::Quaterniond::FromTwoVectors(s.acc_mean.normalized(), Eigen::Vector3d::UnitZ());
+  out.state.bias_gyro = s.gyro_mean;
   return out;
+}
+
+std::optional<ImuInitResult> ImuInitializer::Add(const ImuSample& sample) {
+  window_.push_back(sample);
+  const double span = window_.back().time - window_.front().time;
+  if (!settled_) {
+    if (span < params_.duration || !SettleFirstWindow(sample.time)) return std::nullopt;
+    settled_ = true;
+    chunk_begin_ = window_.size();
+    if (params_.max_duration <= params_.duration) return Finish(window_.size());
+    return std::nullopt;
+  }
+  if (sample.time - window_[chunk_begin_ - 1].time < kChunkSeconds) return std::nullopt;
+  if (ChunkShowsMotion()) return Finish(chunk_begin_);
+  chunk_begin_ = window_.size();
+  if (span >= params_.max_duration) return Finish(window_.size());
+  return std::nullopt;
 }
 
 }  // namespace ealio::lio

@@ -6,6 +6,7 @@
 
 #include "degeneracy/degeneracy_score.h"
 #include "lio/undistort.h"
+#include "lio/zero_velocity.h"
 
 namespace ealio::lio {
 namespace {
@@ -111,12 +112,25 @@ void Odometry::AddScan(const LidarScan& scan) {
     CountClockMismatch(scan.time_end, imu_.back().time);
     return;
   }
+  DropScansBeforeInitialisation();
   scans_.push_back(scan);
   if (scans_.size() > kMaxWaitingScans) {
     Warn(AtTime(scans_.front().time_end) + "no IMU data covers this scan; scan dropped");
     scans_.pop_front();
   }
   ProcessReady();
+}
+
+void Odometry::DropScansBeforeInitialisation() {
+  // While the still start is averaged (up to init.max_duration) scans queue; those older than
+  // the IMU's newest sample by more than the initialiser can reach back (one onset chunk and
+  // margin) will end before the initial state and are not used. Without this a long still
+  // start would overflow the queue and be reported as missing IMU data.
+  constexpr double kInitLookback = 1.0;  // s
+  if (estimator_.initialized() || imu_.empty()) return;
+  while (!scans_.empty() && scans_.front().time_end < imu_.back().time - kInitLookback) {
+    scans_.pop_front();
+  }
 }
 
 void Odometry::ProcessReady() {
@@ -285,8 +299,13 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   auto t0 = Clock::now();
   const NavState latest = estimator_.Latest();
   ReportDataProblems(scan, latest.time, &e.warnings);
-  const ImuPropagation motion(latest, ImuCovering(latest.time, scan.time_end, &e.warnings),
-                              scan.time_end, params_.imu);
+  const std::vector<ImuSample> imu = ImuCovering(latest.time, scan.time_end, &e.warnings);
+  const ImuPropagation motion(latest, imu, scan.time_end, params_.imu);
+  if (params_.zero_velocity.enabled) {
+    e.still = TestStillness(imu, latest.time, scan.time_end, latest.bias_gyro, params_.imu.gravity,
+                            params_.zero_velocity)
+                  .still;
+  }
   const std::vector<Eigen::Vector3d> points = UndistortScan(scan, motion, params_.T_imu_lidar);
   e.timings.undistort = MsSince(t0);
 
@@ -303,7 +322,8 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   }
 
   SolveReport report =
-      estimator_.AddScan(motion.preintegration(), motion.end(), prepared.body, map_);
+      estimator_.AddScan(motion.preintegration(), motion.end(), prepared.body, map_, e.still);
+  e.weak_directions = static_cast<int>(report.weak_directions.size());
   e.state = estimator_.Latest();
   e.lidar_used = report.lidar_used;
   e.gicp = report.gicp;
@@ -335,7 +355,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   // An IMU-only scan is not trusted to extend a grown map; the first scans build it (one
   // downsampled scan holds too few points per voxel for planes and covariances).
   if (report.lidar_used || bootstrap_scans_ < kBootstrapScans) {
-    UpdateMap(prepared.body.points, &e);
+    UpdateMap(prepared.body, &e);
     ++bootstrap_scans_;
   }
   e.map_voxels = map_.size();
@@ -344,13 +364,30 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   return e;
 }
 
-void Odometry::UpdateMap(const std::vector<Eigen::Vector3d>& points_body, Estimate* e) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = e->state.q_world_imu.toRotationMatrix();
-  T.translation() = e->state.p_world_imu;
+int Odometry::WithholdDependentPoints(const BodyScan& body, const Eigen::Matrix3d& R,
+                                      const std::vector<Eigen::Vector3d>& weak,
+                                      std::vector<Eigen::Vector3d>* points_world) const {
+  if (weak.empty()) return 0;
+  std::vector<Eigen::Vector3d> normals_world;
+  normals_world.reserve(body.normals.size());
+  for (const Eigen::Vector3d& n : body.normals) normals_world.push_back(R * n);
+  const std::vector<std::uint8_t> ok =
+      policy_.InsertablePoints(normals_world, body.stable_normal, weak);
+  size_t kept = 0;
+  for (size_t i = 0; i < points_world->size(); ++i) {
+    if (ok[i]) (*points_world)[kept++] = (*points_world)[i];
+  }
+  const int withheld = static_cast<int>(points_world->size() - kept);
+  points_world->resize(kept);
+  return withheld;
+}
+
+void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
+  const Eigen::Matrix3d R = e->state.q_world_imu.toRotationMatrix();
+  const Eigen::Vector3d& t = e->state.p_world_imu;
   std::vector<Eigen::Vector3d> points_world;
-  points_world.reserve(points_body.size());
-  for (const Eigen::Vector3d& p : points_body) points_world.push_back(T * p);
+  points_world.reserve(body.points.size());
+  for (const Eigen::Vector3d& p : body.points) points_world.push_back(R * p + t);
 
   const bool aware = params_.map_update.mode == degeneracy::MapUpdateMode::kDegeneracyAware;
   mapping::InsertStats stats;
@@ -363,7 +400,7 @@ void Odometry::UpdateMap(const std::vector<Eigen::Vector3d>& points_body, Estima
     double score = params_.map_update.tau_global;
     if (e->has_degeneracy) {
       const double s_deg = e->degeneracy.assessment.s_deg;
-      const bool accepted = policy_.FrameAccepted(s_deg);
+      const bool accepted = policy_.FrameAccepted(e->degeneracy.assessment);
       const bool forced = !accepted && params_.max_consecutive_gated > 0 &&
                           consecutive_gated_ >= params_.max_consecutive_gated;
       e->degeneracy.gated = !accepted && !forced;
@@ -371,6 +408,8 @@ void Odometry::UpdateMap(const std::vector<Eigen::Vector3d>& points_body, Estima
       consecutive_gated_ = accepted || forced ? 0 : consecutive_gated_ + 1;
       if (e->degeneracy.gated) return;
       if (accepted) score = s_deg;
+      e->degeneracy.points_withheld = WithholdDependentPoints(
+          body, R, policy_.WeakDirections(e->degeneracy.assessment), &points_world);
     }
     stats = map_.Insert(points_world, [&](const mapping::Voxel* v) {
       const auto verdict =

@@ -52,6 +52,8 @@ struct Estimate {
   int angle = 0;
   int solver_iterations = 0;
   bool solver_ok = true;
+  bool still = false;           // the IMU showed the platform at rest: a zero-velocity update
+  int weak_directions = 0;      // translation directions masked out of the LiDAR residuals
   bool has_degeneracy = false;  // the report below is meaningful
   degeneracy::ScanDegeneracyReport degeneracy;
   bool inserted = false;       // the scan changed the map
@@ -99,9 +101,15 @@ class Odometry {
 
  private:
   void ProcessReady();
+  void DropScansBeforeInitialisation();
   Estimate ProcessScan(const LidarScan& scan);
   std::vector<ImuSample> ImuCovering(double t0, double t1, std::vector<std::string>* warnings);
-  void UpdateMap(const std::vector<Eigen::Vector3d>& points_body, Estimate* estimate);
+  void UpdateMap(const BodyScan& body, Estimate* estimate);
+  // Direction-aware insertion: drops from points_world (the body's points, in order) those
+  // whose surface is not perpendicular to every weak direction; returns how many.
+  int WithholdDependentPoints(const BodyScan& body, const Eigen::Matrix3d& R_world_imu,
+                              const std::vector<Eigen::Vector3d>& weak,
+                              std::vector<Eigen::Vector3d>* points_world) const;
   // Gaps, saturation and sparse scans, as warnings with the scan's time.
   void ReportDataProblems(const LidarScan& scan, double previous_time,
                           std::vector<std::string>* warnings);

@@ -15,6 +15,8 @@
 #include "factors/loss.h"
 #include "lio/divergence_guard.h"
 #include "lio/imu_initializer.h"
+#include "lio/weak_directions.h"
+#include "lio/zero_velocity.h"
 #include "mapping/correspondence.h"
 #include "mapping/normals.h"
 #include "mapping/preprocess.h"
@@ -44,6 +46,11 @@ struct EstimatorParams {
   bool use_gicp = true;
   bool use_point_to_plane = true;
   factors::GicpParams gicp;
+  // A GICP target whose voxel is at least this planar (mapping::SurfaceShape::planarity)
+  // constrains the point only along the voxel's normal (GicpTerm::CreateAlongNormal): a
+  // voxel mean is no correspondence along its plane. Above 1: every target keeps the full
+  // information.
+  double gicp_along_normal_planarity = 2.0;
   double point_to_plane_weight = 20.0;  // 1/sigma: 5 cm of plane noise
   factors::AngleParams angle{factors::AngleResidualType::kPaperDot, 20.0, 1e-6};
   // Robust losses; with kNone the points of a type share one batched residual block.
@@ -63,6 +70,8 @@ struct EstimatorParams {
   double init_velocity_sigma = 0.05;   // m/s, the platform starts still
   double init_acc_bias_sigma = 0.1;    // m/s^2
   double init_gyro_bias_sigma = 5e-3;  // rad/s
+  // Translation directions the scan's LiDAR residuals hardly constrain are masked out of them.
+  WeakDirectionParams weak_directions;
 };
 
 struct OdometryParams {
@@ -78,6 +87,7 @@ struct OdometryParams {
   mapping::VoxelMapParams map;
   mapping::CorrespondenceParams correspondence;
   EstimatorParams estimator;
+  ZeroVelocityParams zero_velocity;
   degeneracy::DegeneracyParams degeneracy;
   degeneracy::MapUpdateParams map_update;
   factors::LidarHessianOptions hessian;

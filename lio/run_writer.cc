@@ -63,7 +63,8 @@ std::string RunWriter::CsvHeader() {
          "point_to_plane,angle,solver_iterations,solver_ok,inserted,forced_insert,map_voxels," +
          degeneracy::ScanReportCsvHeader() +
          ",t_undistort_ms,t_preprocess_ms,t_associate_ms,t_solve_ms,t_degeneracy_ms,t_map_ms,"
-         "t_marginalize_ms,t_total_ms,warnings,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz,reset";
+         "t_marginalize_ms,t_total_ms,warnings,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz,reset,still,"
+         "weak_directions";
 }
 
 std::string RunWriter::CsvRow(const Estimate& e) {
@@ -87,7 +88,7 @@ std::string RunWriter::CsvRow(const Estimate& e) {
   for (const Eigen::Vector3d* v : {&e.state.v_world, &e.state.bias_acc, &e.state.bias_gyro}) {
     ss << ',' << Fixed(v->x(), 6) << ',' << Fixed(v->y(), 6) << ',' << Fixed(v->z(), 6);
   }
-  ss << ',' << ToString(e.reset);
+  ss << ',' << ToString(e.reset) << ',' << e.still << ',' << e.weak_directions;
   return ss.str();
 }
 

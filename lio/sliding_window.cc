@@ -67,6 +67,8 @@ struct SlidingWindowEstimator::LidarTerms {
   };
   std::vector<Block> blocks;
   factors::LidarResidualBlocks ids;
+  // Shared by every block above; set before each solve (lio/weak_directions.h).
+  std::shared_ptr<factors::TranslationMask> mask = std::make_shared<factors::TranslationMask>();
 
   int count() const {
     return static_cast<int>(gicp.size() + point_to_plane.size() + angle.size() +
@@ -82,14 +84,14 @@ struct SlidingWindowEstimator::LidarTerms {
              const factors::LossParams& loss, std::vector<ceres::ResidualBlockId>* out) {
     if (terms.empty()) return;
     if (loss.type == factors::LossType::kNone) {
-      for (auto& cost : factors::MakeBatchFactors(terms, kBatchSize)) {
+      for (auto& cost : factors::MakeBatchFactors(terms, kBatchSize, mask)) {
         blocks.push_back({std::move(cost), nullptr});
         out->push_back(problem->AddResidualBlock(blocks.back().cost.get(), nullptr, pose));
       }
       return;
     }
     for (const Term& term : terms) {
-      blocks.push_back({std::make_unique<factors::PointFactor<Term>>(term),
+      blocks.push_back({std::make_unique<factors::PointFactor<Term>>(term, mask),
                         std::unique_ptr<ceres::LossFunction>(factors::MakeLoss(loss))});
       out->push_back(
           problem->AddResidualBlock(blocks.back().cost.get(), blocks.back().loss.get(), pose));
@@ -113,6 +115,11 @@ SlidingWindowEstimator::SlidingWindowEstimator(const OdometryParams& params) : p
       !std::isfinite(params_.estimator.reassociation_distance)) {
     throw std::invalid_argument("estimator.reassociation_distance must be finite and >= 0");
   }
+  Validate(params_.estimator.weak_directions);
+  Validate(params_.zero_velocity);
+  if (std::isnan(params_.estimator.gicp_along_normal_planarity)) {
+    throw std::invalid_argument("estimator.gicp_along_normal_planarity must be a number");
+  }
 }
 
 SlidingWindowEstimator::~SlidingWindowEstimator() = default;
@@ -123,6 +130,7 @@ void SlidingWindowEstimator::Initialize(const NavState& state) {
 
 void SlidingWindowEstimator::Restart(const NavState& state, double velocity_sigma) {
   window_.clear();
+  masked_directions_.clear();
   State& s = window_.emplace_back();
   s.time = state.time;
   WriteState(state, s.pose, s.speed_bias);
@@ -153,12 +161,16 @@ NavState SlidingWindowEstimator::Latest() const {
 
 SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration,
                                             const NavState& predicted, const BodyScan& scan,
-                                            const mapping::VoxelMap& map) {
+                                            const mapping::VoxelMap& map, bool still) {
   if (window_.empty()) throw std::logic_error("SlidingWindowEstimator: not initialised");
   State& s = window_.emplace_back();
   s.time = scan.time;
   WriteState(predicted, s.pose, s.speed_bias);
   s.imu_from_previous = std::make_unique<factors::ImuFactor>(preintegration);
+  if (still) {
+    s.zero_velocity =
+        std::make_unique<factors::ZeroVelocityFactor>(params_.zero_velocity.velocity_sigma);
+  }
 
   SolveReport report;
   std::unique_ptr<LidarTerms> terms;
@@ -181,6 +193,7 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
     report.point_to_plane = static_cast<int>(terms->point_to_plane.size());
     report.angle = static_cast<int>(terms->angle.size() + terms->angle_cross.size());
   }
+  masked_directions_ = report.weak_directions;
   auto t0 = std::chrono::steady_clock::now();
   if (terms) SummarizeLidar(&s, *terms);
   MarginalizeOldest();
@@ -215,8 +228,12 @@ std::unique_ptr<SlidingWindowEstimator::LidarTerms> SlidingWindowEstimator::Asso
     try {
       const mapping::GicpTarget& g = m.gicp;
       if (g.valid && (p_world - g.mean).norm() < e.max_gicp_distance) {
-        terms->gicp.push_back(
-            factors::GicpTerm::Create(p, scan.covariances[i], g.mean, g.covariance, R, e.gicp));
+        terms->gicp.push_back(g.voxel->planarity >= e.gicp_along_normal_planarity
+                                  ? factors::GicpTerm::CreateAlongNormal(p, scan.covariances[i],
+                                                                         g.mean, g.covariance,
+                                                                         g.voxel->normal, R, e.gicp)
+                                  : factors::GicpTerm::Create(p, scan.covariances[i], g.mean,
+                                                              g.covariance, R, e.gicp));
       }
       const mapping::PlaneTarget& plane = m.plane;
       if (!plane.valid || std::abs(plane.SignedDistance(p_world)) > e.max_point_to_plane_distance) {
@@ -263,6 +280,7 @@ bool SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool last_r
     if (s.lidar_summary) {
       problem.AddResidualBlock(s.lidar_summary.get(), nullptr, s.lidar_summary->parameter_blocks());
     }
+    if (s.zero_velocity) problem.AddResidualBlock(s.zero_velocity.get(), nullptr, s.speed_bias);
   }
   const EstimatorParams& e = params_.estimator;
   if (terms) {
@@ -274,6 +292,8 @@ bool SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool last_r
     terms->AddTo(&problem, newest->pose, terms->angle, e.angle_loss, &terms->ids.angle);
     terms->AddTo(&problem, newest->pose, terms->angle_cross, e.angle_loss, &terms->ids.angle);
   }
+
+  if (terms) MaskWeakDirections(&problem, newest, terms, report);
 
   ceres::Solver::Options options;
   // Sparse: each LiDAR row touches 6 of the window's 16 N columns; the dense normal equations
@@ -304,10 +324,31 @@ bool SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool last_r
                          ? factors::AngleResidualLayout::kCross
                          : factors::AngleResidualLayout::kDot;
     h.angle_weight = e.angle.weight;
+    // The degeneracy score reads the scene's geometry, not what the mask let through.
+    terms->mask->active = false;
     report->hessian = factors::ComputeLidarHessian(problem, newest->pose, terms->ids, h);
+    terms->mask->active = !report->weak_directions.empty();
     report->hessian_ms += MsSince(t0);
   }
   return converged;
+}
+
+void SlidingWindowEstimator::MaskWeakDirections(ceres::Problem* problem, State* newest,
+                                                LidarTerms* terms, SolveReport* report) const {
+  report->weak_directions.clear();
+  terms->mask->active = false;
+  const WeakDirectionParams& w = params_.estimator.weak_directions;
+  if (!w.enabled) return;
+  // Every residual the solve uses, GICP included: what the mask must remove is what they say.
+  factors::LidarHessianOptions h;
+  h.use_gicp = true;
+  h.use_angle = false;  // rotation only: no information on translation
+  h.apply_loss = true;
+  const factors::LidarHessian H =
+      factors::ComputeLidarHessian(*problem, newest->pose, terms->ids, h);
+  report->weak_directions =
+      WeakTranslationDirections(H.hessian.block<3, 3>(kPos, kPos), masked_directions_, w);
+  terms->mask->Set(report->weak_directions, PosePosition(newest->pose));
 }
 
 void SlidingWindowEstimator::SummarizeLidar(State* newest, const LidarTerms& terms) {
@@ -337,6 +378,9 @@ void SlidingWindowEstimator::MarginalizeOldest() {
                         {old.pose, old.speed_bias, next.pose, next.speed_bias}, {0, 1});
   if (old.lidar_summary) {
     info.AddResidualBlock(old.lidar_summary.get(), nullptr, {old.pose}, {0});
+  }
+  if (old.zero_velocity) {
+    info.AddResidualBlock(old.zero_velocity.get(), nullptr, {old.speed_bias}, {0});
   }
   prior_ = info.Marginalize();
   next.imu_from_previous.reset();

@@ -12,12 +12,15 @@
 #include <memory>
 #include <vector>
 
+#include <ceres/problem.h>
+
 #include "core/pose.h"
 #include "core/preintegration.h"
 #include "factors/imu_factor.h"
 #include "factors/lidar_hessian.h"
 #include "factors/marginalization_factor.h"
 #include "factors/pose_manifold.h"
+#include "factors/zero_velocity_factor.h"
 #include "lio/odometry_params.h"
 #include "mapping/correspondence.h"
 
@@ -38,9 +41,12 @@ struct SolveReport {
   int gicp = 0;  // correspondences of the last round
   int point_to_plane = 0;
   int angle = 0;
-  int iterations = 0;             // Levenberg-Marquardt iterations, all rounds
-  bool lidar_used = false;        // false: too few correspondences (or empty map): IMU only
-  bool solver_ok = true;          // false: Ceres reported a failure
+  int iterations = 0;       // Levenberg-Marquardt iterations, all rounds
+  bool lidar_used = false;  // false: too few correspondences (or empty map): IMU only
+  bool solver_ok = true;    // false: Ceres reported a failure
+  // Translation directions masked out of the LiDAR residuals (lio/weak_directions.h) in the
+  // last round, world frame, weakest first.
+  std::vector<Eigen::Vector3d> weak_directions;
   factors::LidarHessian hessian;  // of the last round, at the solution
   double associate_ms = 0.0;
   double solve_ms = 0.0;
@@ -67,8 +73,10 @@ class SlidingWindowEstimator {
   // Adds the state at scan.time, predicted from Latest() by `preintegration` (which must
   // start at Latest().time), solves against `map` (the LiDAR terms are skipped while the map
   // is empty), then summarises and marginalises.
+  // `still`: the IMU showed the platform at rest over the interval (lio/zero_velocity.h); the
+  // new state's velocity then gets a zero-velocity factor of `zero_velocity_sigma` (m/s).
   SolveReport AddScan(const Preintegration& preintegration, const NavState& predicted,
-                      const BodyScan& scan, const mapping::VoxelMap& map);
+                      const BodyScan& scan, const mapping::VoxelMap& map, bool still = false);
 
  private:
   struct State {
@@ -77,6 +85,7 @@ class SlidingWindowEstimator {
     double speed_bias[kSpeedBiasSize] = {0};
     std::unique_ptr<factors::ImuFactor> imu_from_previous;          // null for the oldest
     std::unique_ptr<factors::MarginalizationFactor> lidar_summary;  // null when no LiDAR
+    std::unique_ptr<factors::ZeroVelocityFactor> zero_velocity;     // null unless still
   };
   struct LidarTerms;
   struct PointMatch;
@@ -90,6 +99,10 @@ class SlidingWindowEstimator {
   // the LiDAR Hessian off the solved problem.
   bool Solve(State* newest, LidarTerms* terms, bool last_round, double scan_radius,
              SolveReport* report);
+  // Masks the translation directions the terms hardly constrain at the current pose (when
+  // estimator.weak_directions is enabled) and records them in the report.
+  void MaskWeakDirections(ceres::Problem* problem, State* newest, LidarTerms* terms,
+                          SolveReport* report) const;
   void SummarizeLidar(State* newest, const LidarTerms& terms);
   void MarginalizeOldest();
 
@@ -97,6 +110,8 @@ class SlidingWindowEstimator {
   factors::PoseManifold pose_manifold_;
   std::deque<State> window_;
   std::unique_ptr<factors::MarginalizationFactor> prior_;
+  // The translation directions masked at the last scan (hysteresis, lio/weak_directions.h).
+  std::vector<Eigen::Vector3d> masked_directions_;
 };
 
 NavState ToNavState(double time, const double* pose, const double* speed_bias);

@@ -48,18 +48,25 @@ TEST(RunWriter, RecordsRestartsAndTheState) {
     Estimate b;
     b.time = 10.1;
     b.reset = DivergenceReason::kImuGap;
+    b.still = true;
+    b.weak_directions = 2;
     writer.Add(b);
     writer.WriteSummary("completed");
   }
   const std::vector<std::string> lines = Lines(dir + "/scans.csv");
   ASSERT_EQ(lines.size(), 3u);
   const std::vector<std::string> header = Fields(lines[0]);
-  ASSERT_EQ(header.back(), "reset");
+  ASSERT_EQ(header.back(), "weak_directions");
   for (int row : {1, 2}) EXPECT_EQ(Fields(lines[row]).size(), header.size()) << lines[row];
-  EXPECT_EQ(Fields(lines[1]).back(), "");
-  EXPECT_EQ(Fields(lines[2]).back(), "imu_gap");
-  const auto vx = std::find(header.begin(), header.end(), "vx") - header.begin();
-  EXPECT_EQ(std::stod(Fields(lines[1])[vx]), 1.5);
+  const auto column = [&](const std::string& name) {
+    return std::find(header.begin(), header.end(), name) - header.begin();
+  };
+  EXPECT_EQ(Fields(lines[1])[column("reset")], "");
+  EXPECT_EQ(Fields(lines[2])[column("reset")], "imu_gap");
+  EXPECT_EQ(Fields(lines[1])[column("still")], "0");
+  EXPECT_EQ(Fields(lines[2])[column("still")], "1");
+  EXPECT_EQ(Fields(lines[2])[column("weak_directions")], "2");
+  EXPECT_EQ(std::stod(Fields(lines[1])[column("vx")]), 1.5);
   const std::string summary = ReadFile(dir + "/summary.json");
   EXPECT_NE(summary.find("\"resets\": 1"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"reason\": \"imu_gap\""), std::string::npos) << summary;
