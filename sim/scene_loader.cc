@@ -171,10 +171,20 @@ void ReadObjects(const YamlReader& root, const HeightField& ground,
   });
 }
 
+std::vector<StopParams> ReadStops(const YamlReader& list) {
+  std::vector<StopParams> stops;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YamlReader r = list[i];
+    r.CheckKeys({"at", "duration"});
+    stops.push_back({r.Double("at"), r.Double("duration")});
+  }
+  return stops;
+}
+
 TrajectoryParams ReadTrajectory(const YamlReader& r) {
   r.CheckKeys({"waypoints", "speed", "speed_variation", "speed_period", "static_duration",
                "accel_duration", "start_distance", "mount_height", "style", "vibration_height",
-               "vibration_angle", "sway_angle", "bob_height"});
+               "vibration_angle", "sway_angle", "bob_height", "stops"});
   TrajectoryParams t;
   t.waypoints = r["waypoints"].Points2();
   t.cruise_speed = r.Double("speed", t.cruise_speed);
@@ -197,7 +207,21 @@ TrajectoryParams ReadTrajectory(const YamlReader& r) {
   t.sway_angle = r.Double("sway_angle", t.sway_angle);
   t.bob_height = r.Double("bob_height", t.bob_height);
   if (t.static_duration < 2.0) r.Fail("static_duration", "must be at least 2 s");
+  if (r.Has("stops")) t.stops = ReadStops(r["stops"]);
   return t;
+}
+
+// A trajectory with stops is built once here, so that a stop the path cannot hold (past
+// its end, overlapping another) is an error naming this file and trajectory, not a failure
+// later in a run.
+void CheckStops(const YamlReader& r, const TrajectoryParams& t, const TerrainParams& terrain) {
+  if (t.stops.empty()) return;
+  try {
+    const Trajectory check(t, terrain, 1);
+  } catch (const SimError& e) {
+    const std::string prefix = "trajectory: ", what = e.what();
+    r.Fail("", what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+  }
 }
 
 }  // namespace
@@ -218,6 +242,7 @@ SceneSpec LoadSceneFile(const std::string& file) {
   const YamlReader trajectories = root["trajectories"];
   for (const std::string& name : trajectories.Keys()) {
     spec.trajectories[name] = ReadTrajectory(trajectories[name]);
+    CheckStops(trajectories[name], spec.trajectories[name], spec.terrain);
   }
   if (spec.trajectories.empty()) root.Fail("trajectories", "needs at least one trajectory");
   try {

@@ -1,6 +1,7 @@
 #include "sim/trajectory.h"
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "sim/constants.h"
@@ -23,6 +24,26 @@ void PathAt(const PathSpline& path, const Jet2& s, Jet2 p[2], Jet2 tangent[2]) {
 
 void Check(bool ok, const std::string& what) {
   if (!ok) throw SimError("trajectory: " + what);
+}
+
+std::string Metres(double x) {
+  std::ostringstream s;
+  s << x << " m";
+  return s.str();
+}
+
+// The start's ramp shape, x in [0, 1]: 6x^5 - 15x^4 + 10x^3, zero first and second
+// derivatives at both ends, so a speed scaled by it joins rest and motion C2 in distance.
+template <typename T>
+T Smootherstep(const T& x) {
+  return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+}
+
+// Its integral from 0 to x: x^6 - 3x^5 + 2.5x^4 (1/2 at x = 1).
+template <typename T>
+T SmootherstepIntegral(const T& x) {
+  const T x4 = x * x * x * x;
+  return x4 * (2.5 + x * (-3.0 + x));
 }
 
 }  // namespace
@@ -58,39 +79,139 @@ Trajectory::Trajectory(const TrajectoryParams& params, const TerrainParams& terr
     wave_pitch_ = waves(3, DegToRad(params.sway_angle), 0.2, 1.0);
     wave_roll_ = waves(3, DegToRad(params.sway_angle), 0.2, 1.0);
   }
+  PlanStops();
 }
 
 // Speed after the static start: a smootherstep ramp to cruise (C2 in distance), then
 // v = v_c (1 - var sin^2(pi w / P)); distance is the closed-form integral.
 template <typename T>
-T Trajectory::SpeedT(const T& t) const {
+T Trajectory::ProfileSpeedT(const T& t) const {
   using std::sin;
   const double vc = params_.cruise_speed, ta = params_.accel_duration;
   const T tr = t - params_.static_duration;
   if (Value(tr) <= 0.0) return T(0.0);
   if (Value(tr) < ta) {
-    const T x = tr / ta;
-    return vc * (x * x * x * (10.0 + x * (-15.0 + 6.0 * x)));
+    return vc * Smootherstep(tr / ta);
   }
   const T s = sin(kPi / params_.speed_period * (tr - ta));
   return vc * (1.0 - params_.speed_variation * s * s);
 }
 
 template <typename T>
-T Trajectory::DistanceT(const T& t) const {
+T Trajectory::ProfileDistanceT(const T& t) const {
   using std::sin;
   const double vc = params_.cruise_speed, ta = params_.accel_duration;
   const double var = params_.speed_variation, period = params_.speed_period;
   const T tr = t - params_.static_duration;
   if (Value(tr) <= 0.0) return T(params_.start_distance);
   if (Value(tr) < ta) {
-    const T x = tr / ta;
-    const T x4 = x * x * x * x;
-    return params_.start_distance + (vc * ta) * (x4 * (2.5 + x * (-3.0 + x)));
+    return params_.start_distance + (vc * ta) * SmootherstepIntegral(tr / ta);
   }
   const T w = tr - ta;
   return params_.start_distance + 0.5 * vc * ta +
          vc * (w - var * (0.5 * w - period / (4.0 * kPi) * sin(2.0 * kPi / period * w)));
+}
+
+// Each stop becomes a pause in the stop-free profile's clock: that clock slows with the
+// smootherstep to a halt at the stop's distance, holds, and speeds up again. Driving the
+// path by the paused clock keeps the speed profile, the path and the ramp shapes as they
+// are, and leaves the time of everything after the stop shifted by its length.
+void Trajectory::PlanStops() {
+  const double ta = params_.accel_duration, length = path_.length();
+  const double ramp_end = params_.static_duration + ta;
+  const double slowest = params_.cruise_speed * (1.0 - params_.speed_variation);
+  double delay = 0.0;
+  for (size_t k = 0; k < params_.stops.size(); ++k) {
+    const StopParams& stop = params_.stops[k];
+    const std::string name = "stops[" + std::to_string(k) + "]";
+    Check(stop.duration > 0.0, name + ".duration must be positive");
+    Check(stop.at >= 0.0 && stop.at < length, name + ".at (" + Metres(stop.at) +
+                                                  ") is past the end of the path (" +
+                                                  Metres(length) + " long)");
+    double driven = std::fmod(stop.at - params_.start_distance, length);
+    if (driven < 0.0) driven += length;
+    // The profile's distance is increasing after the static start: bisect for its time.
+    double lo = params_.static_duration, hi = ramp_end + driven / slowest + 1.0;
+    for (int i = 0; i < 200 && hi - lo > 1e-12; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      if (ProfileDistanceT(mid) - params_.start_distance < driven) {
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+    }
+    const double tau = hi;
+    const double earliest = ProfileDistanceT(ramp_end + 0.5 * ta) - params_.start_distance;
+    Check(tau - 0.5 * ta >= ramp_end,
+          name + ".at (" + Metres(stop.at) + ") is too early: its deceleration would begin " +
+              "before the start's acceleration ends (stops need at least " + Metres(earliest) +
+              " driven)");
+    if (!stop_plans_.empty()) {
+      Check(tau - stop_plans_.back().tau >= ta,
+            name + " (at " + Metres(stop.at) + ") overlaps stops[" + std::to_string(k - 1) +
+                "] (at " + Metres(params_.stops[k - 1].at) +
+                "): stops must come in path order, far enough apart for both ramps");
+    }
+    stop_plans_.push_back({tau, tau - 0.5 * ta + delay, stop.duration});
+    delay += ta + stop.duration;
+  }
+}
+
+std::vector<StopWindow> Trajectory::StopWindows() const {
+  const double ta = params_.accel_duration;
+  std::vector<StopWindow> windows;
+  for (const StopPlan& s : stop_plans_) {
+    const double rest_begin = s.begin + ta, rest_end = rest_begin + s.duration;
+    windows.push_back({s.begin, rest_begin, rest_end, rest_end + ta});
+  }
+  return windows;
+}
+
+template <typename T>
+void Trajectory::WarpT(const T& t, T* tau, T* rate) const {
+  const double ta = params_.accel_duration;
+  double delay = 0.0;
+  for (const StopPlan& s : stop_plans_) {
+    const double rest_begin = s.begin + ta, rest_end = rest_begin + s.duration;
+    const double tv = Value(t);
+    if (tv < s.begin) break;
+    if (tv < rest_begin) {  // slowing: the rate falls as the start's ramp rises
+      const T x = (t - s.begin) / ta;
+      *rate = 1.0 - Smootherstep(x);
+      *tau = (s.tau - 0.5 * ta) + ta * (x - SmootherstepIntegral(x));
+      return;
+    }
+    if (tv < rest_end) {  // exactly at rest: constant, so every derivative is zero
+      *tau = T(s.tau);
+      *rate = T(0.0);
+      return;
+    }
+    if (tv < rest_end + ta) {
+      const T x = (t - rest_end) / ta;
+      *rate = Smootherstep(x);
+      *tau = s.tau + ta * SmootherstepIntegral(x);
+      return;
+    }
+    delay += ta + s.duration;
+  }
+  *tau = t - delay;
+  *rate = T(1.0);
+}
+
+template <typename T>
+T Trajectory::SpeedT(const T& t) const {
+  if (stop_plans_.empty()) return ProfileSpeedT(t);
+  T tau, rate;
+  WarpT(t, &tau, &rate);
+  return ProfileSpeedT(tau) * rate;
+}
+
+template <typename T>
+T Trajectory::DistanceT(const T& t) const {
+  if (stop_plans_.empty()) return ProfileDistanceT(t);
+  T tau, rate;
+  WarpT(t, &tau, &rate);
+  return ProfileDistanceT(tau);
 }
 
 template <typename T>

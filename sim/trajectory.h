@@ -1,5 +1,6 @@
 // The ground-truth motion of the body (IMU) frame of a wheeled robot, or of a handheld rig:
-// a closed C2 path in the plane driven with a smooth speed profile after a static start,
+// a closed C2 path in the plane driven with a smooth speed profile after a static start and
+// through optional stops,
 // height and attitude following the smooth terrain, plus seeded vibration (wheeled) or
 // sway and bob (handheld). Written once on a templated scalar: Pose() evaluates it in
 // doubles for the LiDAR rays, Kinematics() with jets for exact IMU measurements.
@@ -18,6 +19,18 @@ namespace ealio::sim {
 
 enum class MotionStyle { kWheeled, kHandheld };
 
+// A pause on the way: the platform slows to rest at `at`, stays exactly still for
+// `duration` and speeds up again, each ramp the start's smootherstep over accel_duration.
+struct StopParams {
+  double at = 0.0;        // m along the path, measured as start_distance; the first pass
+  double duration = 0.0;  // s at rest
+};
+
+// The times (s from the start of the sequence) of one stop, as the trajectory drives it.
+struct StopWindow {
+  double decel_begin = 0.0, rest_begin = 0.0, rest_end = 0.0, accel_end = 0.0;
+};
+
 struct TrajectoryParams {
   std::vector<Eigen::Vector2d> waypoints;  // closed loop, driven in the listed order
   double cruise_speed = 1.0;               // m/s
@@ -32,6 +45,7 @@ struct TrajectoryParams {
   double vibration_angle = 0.15;    // deg, amplitude of the wheeled pitch/roll vibration
   double sway_angle = 8.0;          // deg, amplitude of the handheld rotations
   double bob_height = 0.03;         // m, amplitude of the handheld walking bob
+  std::vector<StopParams> stops;    // in path order; none: the plain speed profile
 };
 
 // The state of the body frame at one time, with exact derivatives.
@@ -47,7 +61,8 @@ struct Kinematics {
 
 class Trajectory {
  public:
-  // Throws SimError on invalid parameters; `seed` draws the vibration phases.
+  // Throws SimError on invalid parameters (a stop past the path's end, during the start's
+  // ramp, or overlapping the previous stop's ramps); `seed` draws the vibration phases.
   Trajectory(const TrajectoryParams& params, const TerrainParams& terrain, std::uint64_t seed);
 
   // T_world_body at time t (seconds from the start of the sequence).
@@ -57,15 +72,31 @@ class Trajectory {
   double Distance(double t) const;
   const TrajectoryParams& params() const { return params_; }
   double path_length() const { return path_.length(); }
+  // When each stop of params().stops slows, rests and is back to the speed profile.
+  std::vector<StopWindow> StopWindows() const;
 
  private:
   struct Wave {
     double amplitude, omega, phase;
   };
+  // A stop in the time of the stop-free profile: `tau` is when that profile reaches the
+  // stop's distance, `begin` the real time the deceleration starts.
+  struct StopPlan {
+    double tau, begin, duration;
+  };
+  void PlanStops();
   template <typename T>
   T DistanceT(const T& t) const;
   template <typename T>
   T SpeedT(const T& t) const;
+  // The stop-free profile: smootherstep start, then cruise with its slow variation.
+  template <typename T>
+  T ProfileDistanceT(const T& t) const;
+  template <typename T>
+  T ProfileSpeedT(const T& t) const;
+  // Real time t to profile time tau and its rate dtau/dt (1 between stops, 0 at rest).
+  template <typename T>
+  void WarpT(const T& t, T* tau, T* rate) const;
   template <typename T>
   void Evaluate(const T& t, T p[3], T euler[3]) const;  // euler = yaw, pitch, roll (ZYX)
   template <typename T>
@@ -75,6 +106,7 @@ class Trajectory {
   TerrainParams terrain_;
   PathSpline path_;
   std::vector<Wave> wave_z_, wave_yaw_, wave_pitch_, wave_roll_;
+  std::vector<StopPlan> stop_plans_;
 };
 
 }  // namespace ealio::sim
