@@ -33,8 +33,24 @@ std::string Quat(const Eigen::Quaterniond& q) {
   return s.str();
 }
 
+// The stops as driven, in s from the start, for reporting errors before, during and after
+// them; nothing when the trajectory has none, so such meta files are as they were.
+void WriteStops(std::ostream& f, const Trajectory& trajectory) {
+  const std::vector<StopWindow> windows = trajectory.StopWindows();
+  if (windows.empty()) return;
+  f << "stops:\n";
+  for (size_t k = 0; k < windows.size(); ++k) {
+    const StopWindow& w = windows[k];
+    f << "  - {at: " << trajectory.params().stops[k].at
+      << ", duration: " << trajectory.params().stops[k].duration
+      << ", decel_begin: " << w.decel_begin << ", rest_begin: " << w.rest_begin
+      << ", rest_end: " << w.rest_end << ", accel_end: " << w.accel_end << "}\n";
+  }
+}
+
 void WriteMeta(const std::string& path, const SequenceSpec& spec, const SceneSpec& scene,
-               const Rig& rig, const std::vector<ImuSimulator>& imus, const SequenceOutput& out) {
+               const Rig& rig, const std::vector<ImuSimulator>& imus, const Trajectory& trajectory,
+               const SequenceOutput& out) {
   std::ofstream f(path);
   f << std::setprecision(12);
   f << "# Simulated sequence; poses in ground_truth.tum are T_world_body, body = " << rig.body_frame
@@ -69,6 +85,7 @@ void WriteMeta(const std::string& path, const SequenceSpec& spec, const SceneSpe
   }
   f << "scans: " << out.scans << "\npoints: " << out.points << "\nimu_samples: " << out.imu_samples
     << "\n";
+  WriteStops(f, trajectory);
   if (!f) throw SimError(path + ": cannot write");
 }
 
@@ -175,7 +192,7 @@ SequenceOutput GenerateSequence(const SequenceSpec& spec_in, const std::string& 
     }
   }
   bag.Close();
-  WriteMeta(out.meta, spec, scene, rig, imus, out);
+  WriteMeta(out.meta, spec, scene, rig, imus, trajectory, out);
   if (progress) progress(1.0);
   return out;
 }
