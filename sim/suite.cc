@@ -7,6 +7,27 @@
 #include "sim/yaml_reader.h"
 
 namespace ealio::sim {
+namespace {
+
+std::vector<Stretch> ReadStretches(const YamlReader& list, double duration) {
+  std::vector<Stretch> stretches;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YamlReader r = list[i];
+    r.CheckKeys({"from", "to", "kind"});
+    Stretch s{r.Double("from"), r.Double("to"), r.String("kind")};
+    if (!(s.from >= 0.0 && s.from < s.to && s.to <= duration)) {
+      r.Fail("", "expected 0 <= from < to <= the sequence's duration");
+    }
+    const std::set<std::string> kinds = {"tunnel", "sparse", "blank_wall", "open", "stop"};
+    if (!kinds.count(s.kind)) {
+      r.Fail("kind", "expected tunnel, sparse, blank_wall, open or stop, got '" + s.kind + "'");
+    }
+    stretches.push_back(s);
+  }
+  return stretches;
+}
+
+}  // namespace
 
 Suite LoadSuite(const std::string& name_or_path, const std::string& config_dir) {
   namespace fs = std::filesystem;
@@ -27,7 +48,7 @@ Suite LoadSuite(const std::string& name_or_path, const std::string& config_dir) 
   for (size_t i = 0; i < list.size(); ++i) {
     const YamlReader r = list[i];
     r.CheckKeys({"name", "scene", "trajectory", "sensor", "duration", "seed", "speed", "style",
-                 "difficulty", "why"});
+                 "difficulty", "why", "stretches"});
     SequenceSpec s;
     s.name = r.String("name");
     s.scene = r.String("scene");
@@ -43,6 +64,7 @@ Suite LoadSuite(const std::string& name_or_path, const std::string& config_dir) 
     s.why = r.String("why", "");
     if (!(s.duration > 0.0)) r.Fail("duration", "must be positive");
     if (!names.insert(s.name).second) r.Fail("name", "duplicate sequence '" + s.name + "'");
+    if (r.Has("stretches")) suite.stretches[s.name] = ReadStretches(r["stretches"], s.duration);
     suite.sequences.push_back(s);
   }
   return suite;

@@ -1,0 +1,150 @@
+// The study suite (config/suites/degeneracy.yaml): every sequence names a scene and a
+// trajectory that exist, its stretches lie within it, its tunnel stretches are where the
+// platform is inside a tunnel of its scene and its stop stretch is when the trajectory
+// rests; and a stretch the suite cannot hold is an error naming the file and the key.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sim/scene_loader.h"
+#include "sim/suite.h"
+#include "sim/trajectory.h"
+#include "sim/yaml_reader.h"
+
+namespace ealio::sim {
+namespace {
+
+std::string ConfigDir() { return std::string(EALIO_SOURCE_DIR) + "/config"; }
+
+double TotalDuration(const Suite& suite) {
+  double total = 0.0;
+  for (const SequenceSpec& s : suite.sequences) total += s.duration;
+  return total;
+}
+
+// Whether (x, y) is inside one of the scene file's tunnels (between its portals, within
+// its width).
+bool InsideTunnel(const std::string& scene_file, const Eigen::Vector2d& xy) {
+  const YamlReader root = YamlReader::Load(scene_file);
+  if (!root.Has("tunnels")) return false;
+  const YamlReader tunnels = root["tunnels"];
+  for (size_t i = 0; i < tunnels.size(); ++i) {
+    const YamlReader t = tunnels[i];
+    const Eigen::Vector2d a = t.Vec2("from"), b = t.Vec2("to");
+    const Eigen::Vector2d d = (b - a).normalized(), n(-d.y(), d.x());
+    const double along = (xy - a).dot(d), across = std::abs((xy - a).dot(n));
+    if (along > 0.0 && along < (b - a).norm() && across < 0.5 * t.Double("width")) return true;
+  }
+  return false;
+}
+
+TEST(DegeneracySuite, EverySequenceIsCompleteAndItsStretchesFit) {
+  const Suite suite = LoadSuite("degeneracy", ConfigDir());
+  ASSERT_GE(suite.sequences.size(), 6u);
+  for (const SequenceSpec& s : suite.sequences) {
+    SCOPED_TRACE(s.name);
+    const SceneSpec scene = LoadSceneFile(ResolveSceneFile(s.scene, ConfigDir()));
+    ASSERT_TRUE(scene.trajectories.count(s.trajectory));
+    EXPECT_EQ(s.sensor, "avia");
+    EXPECT_FALSE(s.why.empty());
+    EXPECT_GT(s.difficulty, 0);
+    EXPECT_GE(s.duration, 60.0);
+    EXPECT_LE(s.duration, 150.0);
+    ASSERT_TRUE(suite.stretches.count(s.name));
+    for (const Stretch& st : suite.stretches.at(s.name)) {
+      EXPECT_GE(st.from, 0.0);
+      EXPECT_LT(st.from, st.to);
+      EXPECT_LE(st.to, s.duration);
+    }
+  }
+  // The study suite costs no more time than the default suite.
+  EXPECT_LE(TotalDuration(suite), TotalDuration(LoadSuite("default", ConfigDir())));
+}
+
+// Tunnel stretches are where the ground truth is inside a tunnel (to 0.5 s), stop stretches
+// are the trajectory's rest windows.
+TEST(DegeneracySuite, TunnelAndStopStretchesMatchTheGroundTruth) {
+  const Suite suite = LoadSuite("degeneracy", ConfigDir());
+  int tunnels = 0, stops = 0;
+  for (const SequenceSpec& s : suite.sequences) {
+    SCOPED_TRACE(s.name);
+    const std::string file = ResolveSceneFile(s.scene, ConfigDir());
+    const SceneSpec scene = LoadSceneFile(file);
+    const Trajectory traj(scene.trajectories.at(s.trajectory), scene.terrain, 1);
+    auto inside = [&](double t) {
+      return InsideTunnel(file, traj.Pose(t).translation().head<2>());
+    };
+    for (const Stretch& st : suite.stretches.at(s.name)) {
+      if (st.kind == "tunnel") {
+        ++tunnels;
+        EXPECT_FALSE(inside(st.from - 0.5)) << st.from;
+        EXPECT_TRUE(inside(st.from + 0.5)) << st.from;
+        EXPECT_TRUE(inside(0.5 * (st.from + st.to)));
+        EXPECT_TRUE(inside(st.to - 0.5)) << st.to;
+        if (st.to + 0.5 < s.duration) {
+          EXPECT_FALSE(inside(st.to + 0.5)) << st.to;
+        }
+      } else if (st.kind == "stop") {
+        ++stops;
+        ASSERT_EQ(traj.StopWindows().size(), 1u);
+        EXPECT_NEAR(st.from, traj.StopWindows()[0].rest_begin, 0.05);
+        EXPECT_NEAR(st.to, traj.StopWindows()[0].rest_end, 0.05);
+      }
+    }
+  }
+  EXPECT_GE(tunnels, 3);
+  EXPECT_EQ(stops, 1);
+}
+
+// tunnel_stop and tunnel_nostop differ only by the stop: same scene, path, sensor and seed.
+TEST(DegeneracySuite, StopPairDiffersOnlyByTheStop) {
+  const Suite suite = LoadSuite("degeneracy", ConfigDir());
+  const SequenceSpec& with = FindSequence(suite, "tunnel_stop");
+  const SequenceSpec& without = FindSequence(suite, "tunnel_nostop");
+  EXPECT_EQ(with.scene, without.scene);
+  EXPECT_EQ(with.seed, without.seed);
+  EXPECT_EQ(with.sensor, without.sensor);
+  const SceneSpec scene = LoadSceneFile(ResolveSceneFile(with.scene, ConfigDir()));
+  const TrajectoryParams& a = scene.trajectories.at(with.trajectory);
+  const TrajectoryParams& b = scene.trajectories.at(without.trajectory);
+  EXPECT_EQ(a.waypoints, b.waypoints);
+  EXPECT_EQ(a.cruise_speed, b.cruise_speed);
+  ASSERT_EQ(a.stops.size(), 1u);
+  EXPECT_EQ(a.stops[0].duration, 10.0);
+  EXPECT_TRUE(b.stops.empty());
+  // The stop costs its duration plus one ramp; the pair covers the same path.
+  EXPECT_DOUBLE_EQ(with.duration - without.duration, a.stops[0].duration + a.accel_duration);
+}
+
+TEST(DegeneracySuite, BadStretchNamesFileAndKey) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(EALIO_BINARY_DIR) / "test_sim_out" / "suite";
+  fs::create_directories(dir);
+  const std::string file = (dir / "s.yaml").string();
+  auto expect_error = [&](const std::string& stretch, const std::string& needle) {
+    std::ofstream(file) << "name: s\nsequences:\n  - {name: a, scene: demo, duration: 20, "
+                        << "stretches: [" << stretch << "]}\n";
+    try {
+      LoadSuite(file, ConfigDir());
+      FAIL() << "expected an error for " << stretch;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(file), std::string::npos) << what;
+      EXPECT_NE(what.find(needle), std::string::npos) << what;
+    }
+  };
+  expect_error("{from: 5, to: 30, kind: tunnel}", "sequences[0].stretches[0]");
+  expect_error("{from: 8, to: 5, kind: tunnel}", "sequences[0].stretches[0]");
+  expect_error("{from: 1, to: 5, kind: cave}", "stretches[0].kind");
+  expect_error("{from: 1, to: 5, kind: open, note: x}", "stretches[0].note");
+  std::ofstream(file) << "name: s\nsequences:\n  - {name: a, scene: demo, duration: 20, "
+                      << "stretches: [{from: 1, to: 5, kind: stop}]}\n";
+  const Suite ok = LoadSuite(file, ConfigDir());
+  ASSERT_EQ(ok.stretches.at("a").size(), 1u);
+  EXPECT_EQ(ok.stretches.at("a")[0].kind, "stop");
+}
+
+}  // namespace
+}  // namespace ealio::sim
