@@ -112,6 +112,23 @@ T Trajectory::ProfileDistanceT(const T& t) const {
          vc * (w - var * (0.5 * w - period / (4.0 * kPi) * sin(2.0 * kPi / period * w)));
 }
 
+// The profile's distance increases after the static start, at no less than the slowest
+// cruise speed after the ramp: bisect for the time it has driven `driven`.
+double Trajectory::ProfileTimeAt(double driven) const {
+  const double slowest = params_.cruise_speed * (1.0 - params_.speed_variation);
+  double lo = params_.static_duration;
+  double hi = params_.static_duration + params_.accel_duration + driven / slowest + 1.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-12; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (ProfileDistanceT(mid) - params_.start_distance < driven) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return hi;
+}
+
 // Each stop becomes a pause in the stop-free profile's clock: that clock slows with the
 // smootherstep to a halt at the stop's distance, holds, and speeds up again. Driving the
 // path by the paused clock keeps the speed profile, the path and the ramp shapes as they
@@ -119,7 +136,6 @@ T Trajectory::ProfileDistanceT(const T& t) const {
 void Trajectory::PlanStops() {
   const double ta = params_.accel_duration, length = path_.length();
   const double ramp_end = params_.static_duration + ta;
-  const double slowest = params_.cruise_speed * (1.0 - params_.speed_variation);
   double delay = 0.0;
   for (size_t k = 0; k < params_.stops.size(); ++k) {
     const StopParams& stop = params_.stops[k];
@@ -130,17 +146,7 @@ void Trajectory::PlanStops() {
                                                   Metres(length) + " long)");
     double driven = std::fmod(stop.at - params_.start_distance, length);
     if (driven < 0.0) driven += length;
-    // The profile's distance is increasing after the static start: bisect for its time.
-    double lo = params_.static_duration, hi = ramp_end + driven / slowest + 1.0;
-    for (int i = 0; i < 200 && hi - lo > 1e-12; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      if (ProfileDistanceT(mid) - params_.start_distance < driven) {
-        lo = mid;
-      } else {
-        hi = mid;
-      }
-    }
-    const double tau = hi;
+    const double tau = ProfileTimeAt(driven);
     const double earliest = ProfileDistanceT(ramp_end + 0.5 * ta) - params_.start_distance;
     Check(tau - 0.5 * ta >= ramp_end,
           name + ".at (" + Metres(stop.at) + ") is too early: its deceleration would begin " +

@@ -85,6 +85,7 @@ class Trajectory {
     double tau, begin, duration;
   };
   void PlanStops();
+  double ProfileTimeAt(double driven) const;  // when the stop-free profile has driven this
   template <typename T>
   T DistanceT(const T& t) const;
   template <typename T>
