@@ -1,13 +1,16 @@
 // The study suite (config/suites/degeneracy.yaml): every sequence names a scene and a
-// trajectory that exist, its stretches lie within it, its tunnel stretches are where the
-// platform is inside a tunnel of its scene and its stop stretch is when the trajectory
-// rests; and a stretch the suite cannot hold is an error naming the file and the key.
+// trajectory that exist, its stretches lie within it, its tunnel and blank-wall stretches
+// are where the platform is inside a tunnel or sees no pillar, and its stop stretch is when
+// the trajectory rests; a stretch the suite cannot hold is an error naming file and key.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "sim/constants.h"
 #include "sim/scene_loader.h"
 #include "sim/suite.h"
 #include "sim/trajectory.h"
@@ -40,6 +43,29 @@ bool InsideTunnel(const std::string& scene_file, const Eigen::Vector2d& xy) {
   return false;
 }
 
+// Whether a pillar of the scene file's post rows (placed as sim::AddPostRow places them) is
+// inside the Avia's horizontal field of view from the body pose T.
+bool PillarInView(const std::string& scene_file, const Eigen::Isometry3d& T) {
+  const YamlReader root = YamlReader::Load(scene_file);
+  if (!root.Has("posts")) return false;
+  const Eigen::Vector2d eye = T.translation().head<2>();
+  const Eigen::Vector3d forward = T.linear().col(0);
+  const double heading = std::atan2(forward.y(), forward.x());
+  const YamlReader rows = root["posts"];
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Eigen::Vector2d a = rows[i].Vec2("from"), b = rows[i].Vec2("to");
+    const double radius = rows[i].Double("radius");
+    const int n =
+        std::max(1, static_cast<int>(std::floor((b - a).norm() / rows[i].Double("spacing")))) + 1;
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector2d d = a + (b - a) * (static_cast<double>(k) / (n - 1)) - eye;
+      const double off = std::remainder(std::atan2(d.y(), d.x()) - heading, 2.0 * kPi);
+      if (std::abs(off) - std::asin(radius / d.norm()) < DegToRad(0.5 * 70.4)) return true;
+    }
+  }
+  return false;
+}
+
 TEST(DegeneracySuite, EverySequenceIsCompleteAndItsStretchesFit) {
   const Suite suite = LoadSuite("degeneracy", ConfigDir());
   ASSERT_GE(suite.sequences.size(), 6u);
@@ -63,11 +89,11 @@ TEST(DegeneracySuite, EverySequenceIsCompleteAndItsStretchesFit) {
   EXPECT_LE(TotalDuration(suite), TotalDuration(LoadSuite("default", ConfigDir())));
 }
 
-// Tunnel stretches are where the ground truth is inside a tunnel (to 0.5 s), stop stretches
-// are the trajectory's rest windows.
+// Tunnel stretches are where the ground truth is inside a tunnel, blank-wall stretches where
+// no pillar is in view (both to 0.5 s); stop stretches are the trajectory's rest windows.
 TEST(DegeneracySuite, TunnelAndStopStretchesMatchTheGroundTruth) {
   const Suite suite = LoadSuite("degeneracy", ConfigDir());
-  int tunnels = 0, stops = 0;
+  int tunnels = 0, stops = 0, blank_walls = 0;
   for (const SequenceSpec& s : suite.sequences) {
     SCOPED_TRACE(s.name);
     const std::string file = ResolveSceneFile(s.scene, ConfigDir());
@@ -86,6 +112,14 @@ TEST(DegeneracySuite, TunnelAndStopStretchesMatchTheGroundTruth) {
         if (st.to + 0.5 < s.duration) {
           EXPECT_FALSE(inside(st.to + 0.5)) << st.to;
         }
+      } else if (st.kind == "blank_wall") {
+        ++blank_walls;
+        auto pillar = [&](double t) { return PillarInView(file, traj.Pose(t)); };
+        EXPECT_TRUE(pillar(st.from - 0.5)) << st.from;
+        EXPECT_FALSE(pillar(st.from + 0.5)) << st.from;
+        EXPECT_FALSE(pillar(0.5 * (st.from + st.to)));
+        EXPECT_FALSE(pillar(st.to - 0.5)) << st.to;
+        EXPECT_TRUE(pillar(st.to + 0.5)) << st.to;
       } else if (st.kind == "stop") {
         ++stops;
         ASSERT_EQ(traj.StopWindows().size(), 1u);
@@ -96,6 +130,7 @@ TEST(DegeneracySuite, TunnelAndStopStretchesMatchTheGroundTruth) {
   }
   EXPECT_GE(tunnels, 3);
   EXPECT_EQ(stops, 1);
+  EXPECT_EQ(blank_walls, 1);
 }
 
 // tunnel_stop and tunnel_nostop differ only by the stop: same scene, path, sensor and seed.
