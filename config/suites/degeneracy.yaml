@@ -32,7 +32,7 @@ sequences:
     sensor: avia
     duration: 150
     seed: 11
-    why: The map is built among buildings and trunks, then a short (40 m, about 35 s) uniform tunnel leaves translation along its axis to the IMU, and the path returns to the garden, where a map corrupted in the tunnel would show.
+    why: The map is built among buildings and trunks, then a short (40 m, about 35 s) uniform tunnel, whose walls, ceiling and floor say nothing along its axis (only the exit ahead does, at most 40 m away), and the path returns to the garden, where a map corrupted in the tunnel would show.
     stretches:
       - {from: 24.98, to: 60.44, kind: tunnel}
   - name: sparse_corridor
@@ -62,7 +62,7 @@ sequences:
     sensor: avia
     duration: 130
     seed: 15
-    why: A long (80 m, about 90 s) uniform tunnel driven end to end between two structured yards; translation along the axis rests on the IMU for the whole stretch. The reference for tunnel_stop.
+    why: A long (80 m, about 90 s) uniform tunnel driven end to end between two structured yards; along its axis the bore gives nothing, only the exit ahead and the yard seen through it, up to 80 m away. The reference for tunnel_stop.
     stretches:
       - {from: 21.71, to: 110.05, kind: tunnel}
   - name: tunnel_stop
