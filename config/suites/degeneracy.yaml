@@ -62,9 +62,9 @@ sequences:
     sensor: avia
     duration: 130
     seed: 15
-    why: A long (80 m, about 90 s) uniform tunnel driven end to end between two structured yards; along its axis the bore gives nothing, only the exit ahead and the yard seen through it, up to 80 m away. The reference for tunnel_stop.
+    why: A long (200 m) uniform tunnel entered from a structured yard and driven 105 m in; its far portal stays beyond the LiDAR's range, so along the axis the bore gives nothing for about 108 s. The reference for tunnel_stop.
     stretches:
-      - {from: 21.71, to: 110.05, kind: tunnel}
+      - {from: 21.71, to: 130.0, kind: tunnel}
   - name: tunnel_stop
     difficulty: 6
     scene: tunnel_pause
@@ -72,7 +72,7 @@ sequences:
     sensor: avia
     duration: 144
     seed: 15
-    why: The tunnel_nostop drive with a 10 s stop in the middle of the tunnel (the long stretch, about 100 s); at rest the LiDAR sees an unchanging bore and the IMU only noise, biases and gravity, so an estimator must hold still without a geometric reference. It lasts 14 s longer (the stop and one ramp) to cover the same path.
+    why: The tunnel_nostop drive with a 10 s stop in the tunnel (the long stretch, about 120 s); at rest the LiDAR sees an unchanging bore and the IMU only noise, biases and gravity, so an estimator must hold still without a geometric reference. It lasts 14 s longer (the stop and one ramp) to cover the same path.
     stretches:
-      - {from: 21.71, to: 124.05, kind: tunnel}
+      - {from: 21.71, to: 144.0, kind: tunnel}
       - {from: 67.52, to: 77.52, kind: stop}
