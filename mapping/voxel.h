@@ -1,6 +1,7 @@
 // One voxel of the map: a capped set of points with their running mean and scatter, the
 // plane-like regularised covariance GICP matches against, the plane normal and planarity,
-// the confidence q_v of the paper's Sec. III-C, and the stamp of its last use.
+// the confidence q_v of the paper's Sec. III-C, the stamp of its last use and, per point, the
+// stamp of the Insert call that added it.
 #pragma once
 
 #include <cstdint>
@@ -33,6 +34,9 @@ struct Voxel {
   // The VoxelMap::Insert call (1, 2, ...) that last changed this voxel.
   std::uint64_t last_used = 0;
   const Eigen::Vector3f* offsets = nullptr;  // num_points entries, owned by the map
+  // num_points entries beside the offsets: the stamp of the Insert call that added each
+  // point (VoxelMap::stamps()), so a map point can be traced to the scan that inserted it.
+  const std::uint32_t* stamps = nullptr;
 
   bool full() const { return num_points >= max_points; }
   Eigen::Vector3d Point(int i) const { return center + offsets[i].cast<double>(); }

@@ -39,6 +39,7 @@ VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
   inv_voxel_size_ = 1.0 / params_.voxel_size;
   voxels_.resize(params_.capacity);
   point_pool_.resize(static_cast<std::size_t>(params_.capacity) * params_.max_points_per_voxel);
+  stamp_pool_.resize(point_pool_.size());
   buckets_.assign(params_.num_buckets, -1);
   const auto n = static_cast<std::uint64_t>(params_.num_buckets);
   if ((n & (n - 1)) == 0) bucket_mask_ = n - 1;
@@ -48,6 +49,7 @@ VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
   slot_counts_.assign(params_.capacity, 0);
   for (int i = 0; i < params_.capacity; ++i) {
     voxels_[i].offsets = PointsOf(i);
+    voxels_[i].stamps = StampsOf(i);
     voxels_[i].max_points = params_.max_points_per_voxel;
   }
 }
@@ -96,6 +98,7 @@ InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
     return a.first != b.first ? a.first < b.first : a.second < b.second;
   });
   const int n = static_cast<int>(scratch_.size());
+  if (n > 0) ++stamps_;
   constexpr int kPrefetchAhead = 32;  // points: a few voxels ahead
   for (int begin = 0, end = 0; begin < n; begin = end) {
     if (begin + kPrefetchAhead < n) PrefetchBucket(scratch_[begin + kPrefetchAhead].first);
@@ -168,6 +171,7 @@ void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::
                          InsertStats* stats) {
   Voxel& v = voxels_[slot];
   Eigen::Vector3f* offsets = PointsOf(slot);
+  std::uint32_t* stamps = StampsOf(slot);
   const int before = v.num_points;
   for (int j = begin; j < end; ++j) {
     if (v.full()) {
@@ -176,6 +180,7 @@ void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::
     }
     const Eigen::Vector3d& p = points[scratch_[j].second];
     offsets[v.num_points] = (p - v.center).cast<float>();
+    stamps[v.num_points] = stamps_;
     // Welford: the scatter update uses the deviations before and after the mean moves.
     ++v.num_points;
     const Eigen::Vector3d delta = p - v.mean;
@@ -224,6 +229,7 @@ std::vector<Eigen::Vector3d> VoxelMap::AllPoints() const {
 std::size_t VoxelMap::MemoryBytes() const {
   return sizeof(*this) + voxels_.capacity() * sizeof(Voxel) +
          point_pool_.capacity() * sizeof(Eigen::Vector3f) +
+         stamp_pool_.capacity() * sizeof(std::uint32_t) +
          buckets_.capacity() * sizeof(std::int32_t) +
          (lru_prev_.capacity() + lru_next_.capacity()) * sizeof(std::int32_t) +
          slot_keys_.capacity() * sizeof(VoxelKey) + slot_counts_.capacity() * sizeof(std::int32_t) +

@@ -84,6 +84,10 @@ class VoxelMap {
   InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world, const VoxelDecider& decide);
   // The plain map update: every voxel takes the points; q_v stays 1.
   InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world);
+  // Insert calls that had at least one point to place (every such call touches a voxel, so
+  // it is the count of calls with created + replaced + updated + refused > 0). The points a
+  // call adds carry its number, 1, 2, ..., in Voxel::stamps; Clear() does not restart it.
+  std::uint32_t stamps() const { return stamps_; }
 
   // The voxel with this key, or nullptr. O(1), no allocation.
   const Voxel* Find(const VoxelKey& key) const;
@@ -148,6 +152,9 @@ class VoxelMap {
   const Eigen::Vector3f* PointsOf(int slot) const {
     return point_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel;
   }
+  std::uint32_t* StampsOf(int slot) {
+    return stamp_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel;
+  }
   int AcquireSlot(const VoxelKey& key, std::size_t bucket, InsertStats* stats);
   void ResetVoxel(int slot, const VoxelKey& key);
   void AddPoints(int slot, int begin, int end, const std::vector<Eigen::Vector3d>& points,
@@ -160,6 +167,7 @@ class VoxelMap {
   double inv_voxel_size_;
   HugeVector<Voxel> voxels_;                       // the pool, `capacity` entries
   HugeVector<Eigen::Vector3f> point_pool_;         // capacity * max_points offsets
+  HugeVector<std::uint32_t> stamp_pool_;           // their stamps (a third of their size)
   HugeVector<std::int32_t> buckets_;               // slot index or -1
   HugeVector<VoxelKey> slot_keys_;                 // voxels_[slot].key
   HugeVector<std::int32_t> slot_counts_;           // voxels_[slot].num_points
@@ -169,6 +177,7 @@ class VoxelMap {
   std::int32_t lru_tail_ = -1;                     // least recently used
   std::int32_t num_used_ = 0;
   std::uint64_t insert_calls_ = 0;
+  std::uint32_t stamps_ = 0;
   std::vector<std::pair<VoxelKey, std::int32_t>> scratch_;  // (key, point index) of a call
 };
 

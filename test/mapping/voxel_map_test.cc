@@ -326,7 +326,9 @@ TEST(VoxelMapTest, ExportsEveryStoredPoint) {
 TEST(VoxelMapTest, MemoryEstimateCoversThePreallocatedPool) {
   VoxelMapParams p = SmallParams(1000, 1 << 12);
   VoxelMap map(p);
-  const std::size_t lower = 1000u * (sizeof(Voxel) + 20 * sizeof(Eigen::Vector3f)) + 4096u * 4u;
+  // Per voxel: the record and 20 points, each an offset and a stamp.
+  const std::size_t lower =
+      1000u * (sizeof(Voxel) + 20 * (sizeof(Eigen::Vector3f) + sizeof(std::uint32_t))) + 4096u * 4u;
   EXPECT_GE(map.MemoryBytes(), lower);
   EXPECT_LT(map.MemoryBytes(), lower + 100000u);
 }
