@@ -1,5 +1,7 @@
 #include "io/pcd.h"
 
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -43,9 +45,67 @@ void CheckPcdHeader(const std::string& path) {
                 "PCD '" + path + "' has no valid header (FIELDS x y z, POINTS, DATA)");
 }
 
+// x y z intensity as float32 and time as float64, packed: 24 bytes a point.
+pcl::PCLPointCloud2 CloudWithTime(const std::vector<PcdPoint>& points) {
+  pcl::PCLPointCloud2 blob;
+  const char* names[] = {"x", "y", "z", "intensity", "time"};
+  for (std::uint32_t k = 0; k < 5; ++k) {
+    pcl::PCLPointField f;
+    f.name = names[k];
+    f.offset = 4 * k;
+    f.datatype = k < 4 ? pcl::PCLPointField::FLOAT32 : pcl::PCLPointField::FLOAT64;
+    f.count = 1;
+    blob.fields.push_back(f);
+  }
+  blob.point_step = 24;
+  blob.width = static_cast<std::uint32_t>(points.size());
+  blob.height = 1;
+  blob.row_step = blob.point_step * blob.width;
+  blob.is_dense = true;
+  blob.data.resize(static_cast<std::size_t>(blob.row_step));
+  std::uint8_t* out = blob.data.data();
+  for (const PcdPoint& q : points) {
+    const float xyzi[4] = {q.p.x(), q.p.y(), q.p.z(), q.intensity};
+    std::memcpy(out, xyzi, sizeof(xyzi));
+    std::memcpy(out + 16, &q.time, sizeof(double));
+    out += blob.point_step;
+  }
+  return blob;
+}
+
+// The `time` field of a read cloud, if it has one of 1 float32 or float64.
+void ReadTimes(const pcl::PCLPointCloud2& blob, std::vector<PcdPoint>* points) {
+  for (const pcl::PCLPointField& f : blob.fields) {
+    if (f.name != "time" || f.count != 1) continue;
+    if (f.datatype != pcl::PCLPointField::FLOAT32 && f.datatype != pcl::PCLPointField::FLOAT64) {
+      continue;
+    }
+    for (std::size_t k = 0; k < points->size(); ++k) {
+      const std::uint8_t* at = blob.data.data() + k * blob.point_step + f.offset;
+      if (f.datatype == pcl::PCLPointField::FLOAT64) {
+        std::memcpy(&(*points)[k].time, at, sizeof(double));
+      } else {
+        float t;
+        std::memcpy(&t, at, sizeof(float));
+        (*points)[k].time = t;
+      }
+    }
+  }
+}
+
 }  // namespace
 
-void WritePcd(const std::string& path, const std::vector<PcdPoint>& points) {
+void WritePcd(const std::string& path, const std::vector<PcdPoint>& points, bool with_time) {
+  if (with_time && !points.empty()) {
+    int rc = -1;
+    try {
+      rc = pcl::PCDWriter().writeBinary(path, CloudWithTime(points));
+    } catch (const std::exception& e) {
+      throw IoError(IoErrorCode::kWriteFailed, "cannot write PCD '" + path + "': " + e.what());
+    }
+    if (rc != 0) throw IoError(IoErrorCode::kWriteFailed, "cannot write PCD '" + path + "'");
+    return;
+  }
   pcl::PointCloud<pcl::PointXYZI> cloud;
   cloud.reserve(points.size());
   for (const PcdPoint& q : points) {
@@ -97,6 +157,9 @@ std::vector<PcdPoint> ReadPcd(const std::string& path) {
   pcl::fromPCLPointCloud2(blob, cloud);
   points.reserve(cloud.size());
   for (const auto& p : cloud) points.push_back(PcdPoint{{p.x, p.y, p.z}, p.intensity});
+  if (blob.data.size() >= static_cast<std::size_t>(blob.point_step) * points.size()) {
+    ReadTimes(blob, &points);
+  }
   return points;
 }
 
