@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "io/io_error.h"
@@ -102,6 +103,12 @@ void RunWriter::Add(const Estimate& e) {
 
   if (totals_.empty()) first_time_ = e.time;
   last_time_ = e.time;
+  // The scans whose one map Insert touched a voxel are the map's stamps 1, 2, ... in order
+  // (mapping::VoxelMap::stamps()); their times date the map's points.
+  const degeneracy::ScanDegeneracyReport& d = e.degeneracy;
+  if (d.voxels_created + d.voxels_updated + d.voxels_replaced + d.voxels_refused > 0) {
+    stamp_times_.push_back(e.time);
+  }
   totals_.push_back(e.timings.total);
   for (auto [sum, v] : {std::pair{&sums_.undistort, e.timings.undistort},
                         {&sums_.preprocess, e.timings.preprocess},
@@ -169,16 +176,26 @@ std::string RunWriter::ResetEventsJson() const {
   return j.str();
 }
 
+double RunWriter::StampTime(std::uint32_t stamp) const {
+  return stamp >= 1 && stamp <= stamp_times_.size() ? stamp_times_[stamp - 1]
+                                                    : std::numeric_limits<double>::quiet_NaN();
+}
+
 void RunWriter::WriteMap(const mapping::VoxelMap& map) {
   std::vector<io::PcdPoint> points;
+  // intensity: the voxel's confidence q_v; time: the end of the scan that inserted the point.
   map.ForEachVoxel([&](const mapping::Voxel& v) {
     for (int i = 0; i < v.num_points; ++i) {
-      points.push_back({v.Point(i).cast<float>(), static_cast<float>(v.confidence)});
+      io::PcdPoint q;
+      q.p = v.Point(i).cast<float>();
+      q.intensity = static_cast<float>(v.confidence);
+      q.time = StampTime(v.stamps[i]);
+      points.push_back(q);
     }
   });
   // Write then rename, like summary.json: a run killed while writing keeps no half map.
   const std::string path = dir_ + "/map.pcd", tmp = path + ".tmp";
-  io::WritePcd(tmp, points);
+  io::WritePcd(tmp, points, /*with_time=*/true);
   std::filesystem::rename(tmp, path);
 }
 

@@ -3,6 +3,7 @@
 // every few seconds of data and at the end, map.pcd is written at the end.
 #pragma once
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <utility>
@@ -32,7 +33,8 @@ class RunWriter {
   void Add(const Estimate& estimate);
   // Rewrites summary.json with `status` ("running", "completed", "interrupted", "error: ...").
   void WriteSummary(const std::string& status, const std::vector<std::string>& notes = {});
-  // Writes map.pcd with the map's points (to a temporary file renamed into place).
+  // Writes map.pcd with the map's points (to a temporary file renamed into place): x y z,
+  // intensity = the voxel's confidence, time = the end time of the scan that inserted it.
   void WriteMap(const mapping::VoxelMap& map);
 
   int scans() const { return static_cast<int>(totals_.size()); }
@@ -50,9 +52,11 @@ class RunWriter {
   std::vector<double> totals_;  // per-scan total ms
   StageTimings sums_;
   std::string ResetEventsJson() const;
+  double StampTime(std::uint32_t stamp) const;  // NaN for a stamp no scan accounts for
 
   int gated_ = 0, forced_ = 0, imu_only_ = 0, warnings_ = 0;
   std::vector<std::pair<double, std::string>> resets_;  // time and reason of each restart
+  std::vector<double> stamp_times_;  // end time of the scan of each map stamp (8 B a scan)
   double first_time_ = 0.0, last_time_ = 0.0, last_summary_time_ = 0.0;
 };
 
