@@ -8,6 +8,8 @@ iG-LIO and EA-LIO papers do on BotanicGarden), and writes into the results folde
                                          with the average reduction of full against baseline
   timing.md                              per-scan time median/p99, real-time factor, stage
                                          breakdown, peak resident memory
+  map_accuracy.md                        the map against the true surfaces (ealio_map_eval):
+                                         mean distance, fractions beyond 0.10 m and 0.30 m
   ape_table.csv, results.json            every number, per run
   machine.txt                            CPU, cores, compiler, build type
 
@@ -94,8 +96,21 @@ def run_mode(args, data, run_dir, mode, log):
         ape = json.load(f)["ape_trans"]
     with open(os.path.join(run_dir, "summary.json")) as f:
         summary = json.load(f)
-    return {"rmse": ape["rmse"], "max": ape["max"], "mean": ape["mean"], "wall_s": wall,
-            "peak_rss_mb": rss, "summary": summary, "trajectory": trajectory_bytes(run_dir)}
+    result = {"rmse": ape["rmse"], "max": ape["max"], "mean": ape["mean"], "wall_s": wall,
+              "peak_rss_mb": rss, "summary": summary, "trajectory": trajectory_bytes(run_dir)}
+    result.update(map_accuracy(args, data, run_dir, log))
+    return result
+
+
+def map_accuracy(args, data, run_dir, log):
+    """The run's map against the sequence's true surfaces (ealio_map_eval's overall figures)."""
+    run([app(args, "ealio_map_eval"), "--map", os.path.join(run_dir, "map.pcd"),
+         "--sequence", data, "--scans", os.path.join(run_dir, "scans.csv"), "--out", run_dir,
+         "--write_points=false"], log)
+    with open(os.path.join(run_dir, "map_eval.json")) as f:
+        overall = json.load(f)["overall"]
+    return {"map_mean": overall["mean"], "map_beyond_010": overall["beyond_near"],
+            "map_beyond_030": overall["beyond_far"], "map_points": overall["count"]}
 
 
 def trajectory_bytes(run_dir):
@@ -206,6 +221,12 @@ def write_outputs(args, results, seqs, modes, nondeterministic):
             f.write("# %s, origin alignment\n\n" % title + table(results, seqs, modes, metric))
     with open(os.path.join(args.out, "timing.md"), "w") as f:
         f.write("# Per-scan time (first run of each mode)\n\n" + timing_table(results, seqs, modes))
+    with open(os.path.join(args.out, "map_accuracy.md"), "w") as f:
+        f.write("# Map accuracy against the true surfaces\n")
+        for metric, title in (("map_mean", "mean distance of the map points (m)"),
+                              ("map_beyond_010", "fraction of the map points beyond 0.10 m"),
+                              ("map_beyond_030", "fraction beyond 0.30 m (ghosts)")):
+            f.write("\n## %s\n\n" % title + table(results, seqs, modes, metric))
     with open(os.path.join(args.out, "ape_table.csv"), "w") as f:
         f.write("sequence,mode,rmse,mean,max\n")
         for name, _ in seqs:
