@@ -40,8 +40,8 @@ init:                            # static initialisation
   max_acc_std: 0.2               # m/s^2; more means the platform moves
   max_gyro_std: 0.05             # rad/s
   gravity_tolerance: 0.5         # m/s^2; a larger mismatch is a unit error
-  max_duration: 10.0             # s; the average goes on while the platform stays still (at most
-                                 # duration: a fixed window)
+  max_duration: 1.0              # s; the average may go on while the platform stays still (at
+                                 # most duration: a fixed window; see docs/results.md)
   onset_sigma: 6.0               # motion onset: a 0.2 s chunk whose mean leaves the still average by
                                  # this many standard errors, or whose noise grows this many times
 
@@ -81,7 +81,7 @@ estimator:
   use_point_to_plane: true
   gicp_epsilon: 1.0e-6           # m^2
   gicp_weight: 1.0
-  gicp_along_normal_planarity: 2.0 # a GICP target voxel at least this planar constrains along
+  gicp_along_normal_planarity: 0.0 # a GICP target voxel at least this planar constrains along
                                  # its normal only (a voxel mean is no correspondence along its
                                  # plane); above 1: full GICP information everywhere
   point_to_plane_weight: 20.0    # 1/sigma

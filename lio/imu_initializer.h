@@ -14,8 +14,10 @@ struct ImuInitParams {
   // While the platform stays still the average goes on, up to this many seconds, and ends
   // at the first sign of motion: the whole still start averages the accelerometer's noise
   // down (its residual sets the tilt and bias error that dead reckoning integrates). At most
-  // `duration`: a fixed window of `duration`.
-  double max_duration = 10.0;
+  // `duration` (the default): a fixed window of `duration`. Measured on the suite, the longer
+  // average cost the demo 3.8 mm of RMSE (its first map is then built while moving) and did
+  // not save the tunnel; zero-velocity updates use the rest of a still start instead.
+  double max_duration = 1.0;
   // Motion onset: a chunk of samples whose mean specific force or angular rate leaves the
   // still average by this many standard errors (from the still data's own noise), or whose
   // noise grows by this factor squared in variance.

@@ -49,8 +49,9 @@ struct EstimatorParams {
   // A GICP target whose voxel is at least this planar (mapping::SurfaceShape::planarity)
   // constrains the point only along the voxel's normal (GicpTerm::CreateAlongNormal): a
   // voxel mean is no correspondence along its plane. Above 1: every target keeps the full
-  // information.
-  double gicp_along_normal_planarity = 2.0;
+  // information. 0 (every target; the map regularises every voxel's covariance into a plane
+  // anyway) measured best on the suite (docs/results.md).
+  double gicp_along_normal_planarity = 0.0;
   double point_to_plane_weight = 20.0;  // 1/sigma: 5 cm of plane noise
   factors::AngleParams angle{factors::AngleResidualType::kPaperDot, 20.0, 1e-6};
   // Robust losses; with kNone the points of a type share one batched residual block.

@@ -30,7 +30,7 @@ TEST(ScanReport, HeaderHasTheDocumentedColumns) {
   EXPECT_EQ(ScanReportCsvHeader(),
             "kappa_r,kappa_t,s_r,s_t,s_struct,s_angle,s_deg,weak_rot_x,weak_rot_y,weak_rot_z,"
             "weak_pos_x,weak_pos_y,weak_pos_z,gated,voxels_created,voxels_updated,"
-            "voxels_replaced,voxels_refused");
+            "voxels_replaced,voxels_refused,sigma_t_m,sigma_r_deg,points_withheld");
 }
 
 TEST(ScanReport, RowCarriesTheAssessmentAndCounts) {
@@ -50,13 +50,28 @@ TEST(ScanReport, RowCarriesTheAssessmentAndCounts) {
   EXPECT_EQ(f[13], "1");
   EXPECT_EQ(f[14], "12");
   EXPECT_EQ(f[17], "5");
+  // H has no rotation information about z: the pose's expected error is unbounded.
+  EXPECT_EQ(f[18], "inf");
+  EXPECT_EQ(f[19], "inf");
+  EXPECT_EQ(f[20], "0");
+}
+
+TEST(ScanReport, RowCarriesThePoseUncertaintyAndWithheldPoints) {
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+  H.diagonal() << 400.0, 1e4, 1e4, 1e6, 1e6, 1e6;  // 5 cm along x, 1 mrad about every axis
+  ScanDegeneracyReport report = MakeScanReport(AssessDegeneracy(H, std::nullopt), false);
+  report.points_withheld = 7;
+  const std::vector<std::string> f = Split(ScanReportCsvRow(report));
+  EXPECT_NEAR(std::stod(f[18]), 0.05, 1e-9);
+  EXPECT_NEAR(std::stod(f[19]), 1e-3 * 180.0 / M_PI, 1e-9);
+  EXPECT_EQ(f[20], "7");
 }
 
 TEST(ScanReport, EmptyAngleScoreAndInfiniteKappa) {
   const ScanDegeneracyReport report =
       MakeScanReport(AssessDegeneracy(Eigen::Matrix<double, 6, 6>::Zero(), std::nullopt), false);
   const std::vector<std::string> f = Split(ScanReportCsvRow(report));
-  ASSERT_EQ(f.size(), 18u);
+  ASSERT_EQ(f.size(), 21u);
   EXPECT_EQ(f[0], "inf");
   EXPECT_EQ(f[5], "");
   EXPECT_EQ(f[13], "0");

@@ -19,7 +19,7 @@ TEST(ImuInitializer, LevelsATiltedStillImuAndEstimatesGyroBias) {
   std::normal_distribution<double> n(0.0, 0.01);
   ImuInitializer init(ImuInitParams{});
   std::optional<ImuInitResult> result;
-  for (int k = 0; k < 3000 && !result; ++k) {
+  for (int k = 0; k < 1000 && !result; ++k) {
     ImuSample s;
     s.time = k / 200.0;
     s.acc = q_world_imu.conjugate() * Eigen::Vector3d(0, 0, kG) +
@@ -81,8 +81,10 @@ std::optional<ImuInitResult> StillThenMoving(const ImuInitParams& params, double
 }
 
 TEST(ImuInitializer, AveragesTheWholeStillStartUntilMotionBegins) {
+  ImuInitParams params;
+  params.max_duration = 10.0;
   double returned_at = 0.0;
-  const auto result = StillThenMoving(ImuInitParams{}, 3.0, &returned_at);
+  const auto result = StillThenMoving(params, 3.0, &returned_at);
   ASSERT_TRUE(result.has_value());
   // The state is at the end of the last chunk (0.2 s) that was still. The ramp's first
   // tenths of a second are below the noise; by 3.5 s the platform has gained about 0.014 m/s, which
@@ -94,8 +96,7 @@ TEST(ImuInitializer, AveragesTheWholeStillStartUntilMotionBegins) {
 }
 
 TEST(ImuInitializer, FixedWindowWhenMaxDurationIsTheDuration) {
-  ImuInitParams params;
-  params.max_duration = params.duration;
+  ImuInitParams params;  // the default: max_duration = duration
   double returned_at = 0.0;
   const auto result = StillThenMoving(params, 3.0, &returned_at);
   ASSERT_TRUE(result.has_value());

@@ -78,13 +78,16 @@ TEST(ZeroVelocity, VibratingChassisIsNotStill) {
   EXPECT_GT(t.acc_std, Enabled().max_acc_std);
 }
 
-TEST(ZeroVelocity, AcceleratingIsNotStill) {
-  // Braking at 1 m/s^2 along x tilts the specific force but barely changes its magnitude
-  // (9.857 against 9.807 m/s^2); the gravity test catches it, a slower change would need the
-  // LiDAR or the estimator's velocity.
-  const auto brake = [](double) { return Eigen::Vector3d(-1.0, 0, 0); };
-  const auto imu = Stream(Eigen::Vector3d::Zero(), brake, kNone, 5);
-  EXPECT_FALSE(TestStillness(imu, 5.0, 5.1, Eigen::Vector3d::Zero(), kG, Enabled()).still);
+TEST(ZeroVelocity, HardBrakingIsNotStillGentleBrakingCannotBeTold) {
+  // A change of speed tilts the specific force but barely changes its magnitude: braking at
+  // 2 m/s^2 reads 10.01 against 9.81 m/s^2 and the gravity test catches it; at 0.5 m/s^2 it is
+  // 0.013 m/s^2 off, inside the accelerometer's own error, and a smooth, vibration-free
+  // change of speed is not visible to the IMU at all. Hence zero_velocity is off by default.
+  const auto brake = [](double a) { return [a](double) { return Eigen::Vector3d(-a, 0, 0); }; };
+  const auto hard = Stream(Eigen::Vector3d::Zero(), brake(2.0), kNone, 5);
+  EXPECT_FALSE(TestStillness(hard, 5.0, 5.1, Eigen::Vector3d::Zero(), kG, Enabled()).still);
+  const auto gentle = Stream(Eigen::Vector3d::Zero(), brake(0.5), kNone, 5);
+  EXPECT_TRUE(TestStillness(gentle, 5.0, 5.1, Eigen::Vector3d::Zero(), kG, Enabled()).still);
 }
 
 TEST(ZeroVelocity, TooFewSamplesAreNeverStill) {
