@@ -336,7 +336,9 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   // downsampled scan holds too few points per voxel for planes and covariances).
   if (report.lidar_used || bootstrap_scans_ < kBootstrapScans) {
     UpdateMap(prepared.body.points, &e);
-    ++bootstrap_scans_;
+    // A scan that added nothing (empty, or every point filtered) does not use up the
+    // bootstrap: after a LiDAR-lost restart the map must be rebuilt once points return.
+    bootstrap_scans_ += report.lidar_used || e.inserted;
   }
   e.map_voxels = map_.size();
   e.timings.map = MsSince(t0);

@@ -201,6 +201,15 @@ std::vector<Fault> Faults() {
          }
        },
        nullptr, 3.0, 0, 2},
+      // 1.5 s of empty scans: the guard restarts with a fresh map, which the scans rebuild
+      // once their points return (empty scans must not use up the map's bootstrap).
+      {"lidar_lost_then_back",
+       [](Recording* r, Config*) {
+         for (ArrivingScan& a : r->scans) {
+           if (a.arrival - T0() >= 9.0 && a.arrival - T0() < 10.5) a.scan.points.clear();
+         }
+       },
+       "scans without LiDAR correspondences", 0.5, 1, 1},
       {"lidar_dropout_3s", [](Recording* r, Config*) { Erase(&r->scans, 8.0, 11.0, ScanTime); },
        "no LiDAR data for", 0.1},
       // Stamps 3 s early from 9 s on: the scans that now overlap are dropped with a warning;
@@ -259,6 +268,25 @@ TEST(FaultInjection, CleanRecordingHasNoWarningsOrResets) {
   EXPECT_EQ(out.resets, 0);
   for (const std::string& w : out.warnings) ADD_FAILURE() << w;
   EXPECT_LT(ApeMax(out.estimates), 0.1);
+}
+
+// After a LiDAR-lost restart the LiDAR is used again: the map is rebuilt and the scans
+// after it are registered, not IMU-only to the end.
+TEST(FaultInjection, LidarIsUsedAgainAfterALidarLostRestart) {
+  Recording rec = CleanRecording();
+  for (ArrivingScan& a : rec.scans) {
+    if (a.arrival - T0() >= 9.0 && a.arrival - T0() < 10.5) a.scan.points.clear();
+  }
+  const Outcome out = Replay(rec, testing::SimConfig());
+  ASSERT_EQ(out.resets, 1);
+  int used_after = 0, late = 0;
+  for (const Estimate& e : out.estimates) {
+    if (e.time - T0() < 12.0) continue;
+    ++late;
+    used_after += e.lidar_used && e.map_voxels > 0;
+  }
+  ASSERT_GT(late, 50);
+  EXPECT_GT(used_after, late - 2);
 }
 
 // LiDAR stamps 10 s ahead of the IMU from 8 s on: no scan can be matched, and the odometry
