@@ -268,9 +268,38 @@ void BagIndexReader::LoadChunk(std::uint32_t chunk) {
 }
 
 bool BagIndexReader::Next(RawBagMessage* msg) {
-  if (next_ == selection_.size()) return false;
-  const IndexEntry& e = selection_[next_];
-  LoadChunk(e.chunk);
+  // One damaged chunk or record costs what it holds: it is reported and reading goes on.
+  while (next_ < selection_.size()) {
+    try {
+      if (ReadEntry(selection_[next_], msg)) {
+        ++next_;
+        return true;
+      }
+    } catch (const IoError& e) {
+      if (e.code() != IoErrorCode::kCorrupt) throw;
+      damage_.push_back(e.what());
+    }
+    ++next_;
+  }
+  return false;
+}
+
+std::vector<std::string> BagIndexReader::TakeDamage() {
+  std::vector<std::string> out;
+  out.swap(damage_);
+  return out;
+}
+
+bool BagIndexReader::ReadEntry(const IndexEntry& e, RawBagMessage* msg) {
+  if (bad_chunks_.count(e.chunk)) return false;  // reported once, when it failed
+  try {
+    LoadChunk(e.chunk);
+  } catch (const IoError& error) {
+    if (error.code() != IoErrorCode::kCorrupt) throw;
+    bad_chunks_.insert(e.chunk);
+    throw IoError(IoErrorCode::kCorrupt,
+                  std::string(error.what()) + "; the messages of this chunk are skipped");
+  }
   const std::string where = At(path_, chunks_[e.chunk].offset) + " (index entry at chunk offset " +
                             std::to_string(e.offset) + ")";
   // The record the entry points to: a whole message record of its connection, in the chunk.
@@ -282,17 +311,18 @@ bool BagIndexReader::Next(RawBagMessage* msg) {
   if (buf.size() - pos < 8 || header_len > buf.size() - pos - 8 ||
       !ParseFields(buf.data() + pos + 4, header_len, &f) || f.count("op") == 0 ||
       Op(f, where) != kOpMessage || FieldAs<std::uint32_t>(f, "conn", where) != e.conn) {
-    throw IoError(IoErrorCode::kCorrupt, where + ": not a message record of its connection");
+    throw IoError(IoErrorCode::kCorrupt,
+                  where + ": not a message record of its connection; that message is skipped");
   }
   const size_t data_pos = pos + 8 + header_len;
   const std::uint32_t data_len = Le<std::uint32_t>(buf.data() + data_pos - 4);
   if (data_len > buf.size() - data_pos) {
-    throw IoError(IoErrorCode::kCorrupt, where + ": message record overruns the chunk");
+    throw IoError(IoErrorCode::kCorrupt,
+                  where + ": message record overruns the chunk; that message is skipped");
   }
   msg->connection = &connections_.at(e.conn);
   msg->time_ns = e.time_ns;
   msg->data.assign(buf.begin() + data_pos, buf.begin() + data_pos + data_len);
-  ++next_;
   return true;
 }
 

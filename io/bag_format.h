@@ -18,6 +18,7 @@
 #include <deque>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -70,9 +71,11 @@ class BagIndexReader {
     }
     next_ = 0;
   }
-  // Next selected message, or false after the last. Throws IoError(kCorrupt) for a chunk that
-  // does not decompress or a record that is not the message the index says.
+  // Next selected message, or false after the last. A chunk that does not decompress, or a
+  // record that is not the message the index says, is skipped and described in TakeDamage().
   bool Next(RawBagMessage* msg);
+  // What was skipped since the last call, one message each (file, offset, cause).
+  std::vector<std::string> TakeDamage();
 
  private:
   struct Chunk {
@@ -89,6 +92,9 @@ class BagIndexReader {
     std::uint32_t conn = 0;
   };
   void LoadChunk(std::uint32_t chunk);
+  // The entry's message into *msg (true), false if its chunk was found damaged before;
+  // throws IoError(kCorrupt) for damage found now.
+  bool ReadEntry(const IndexEntry& e, RawBagMessage* msg);
 
   std::string path_;
   std::ifstream in_;
@@ -102,6 +108,8 @@ class BagIndexReader {
   std::uint32_t loaded_ = 0;  // chunk in chunk_data_, valid if has_loaded_
   bool has_loaded_ = false;
   std::vector<std::uint8_t> chunk_data_;
+  std::set<std::uint32_t> bad_chunks_;  // chunks that did not decompress
+  std::vector<std::string> damage_;
 };
 
 // Reads every message of a bag in file order (chunk by chunk; within a chunk by time),

@@ -2,13 +2,24 @@
 
 #include <algorithm>
 #include <map>
+#include <sstream>
 
 #include "io/bag_source.h"
 #include "io/io_error.h"
 #include "io/livox_message.h"
 #include "io/message_decode.h"
+#include "io/stamp_check.h"
 
 namespace ealio::io {
+namespace {
+
+// Findings of one kind listed one by one before they are only counted (in BagStats).
+constexpr int kMaxListedWarnings = 20;
+// Messages of one topic in a row that do not decode: past this it is no longer damage but a
+// wrong configuration or a foreign layout, and the reader stops with the last error.
+constexpr int kMaxBadMessagesInARow = 20;
+
+}  // namespace
 
 struct BagReader::Impl {
   std::string path;
@@ -18,10 +29,38 @@ struct BagReader::Impl {
   std::map<std::string, bool> seen;
   BagStats stats;
   std::vector<std::string> warnings;
-  std::uint64_t index = 0;
+  std::map<std::string, int> listed;        // kind of finding -> how many so far
+  std::map<std::string, int> bad_in_a_row;  // topic -> messages that did not decode
+  StampGate gate;
 
   void Warn(const std::string& w) {
     if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(w);
+  }
+
+  // A finding about one message: listed up to kMaxListedWarnings of its kind, then counted.
+  void WarnListed(const std::string& kind, const std::string& w) {
+    int& n = listed[kind];
+    if (n < kMaxListedWarnings) warnings.push_back(w);
+    if (n == kMaxListedWarnings) {
+      warnings.push_back("bag '" + path + "': further " + kind + " are not listed");
+    }
+    ++n;
+  }
+
+  void TakeDamage() {
+    for (const std::string& d : source->TakeDamage()) {
+      ++stats.damage_skipped;
+      WarnListed("damaged records", d);
+    }
+  }
+
+  // A message named by its topic and record time, the way a user finds it (rosbag info,
+  // rqt_bag), not by its position among every topic's messages.
+  std::string Where(const std::string& topic, double record) const {
+    std::ostringstream ss;
+    ss.precision(15);
+    ss << "bag '" << path << "' topic " << topic << " at t=" << record;
+    return ss.str();
   }
 
   std::string TopicList() const {
@@ -52,28 +91,44 @@ struct BagReader::Impl {
     }
   }
 
-  void Convert(SourceMessage& raw, BagMessage* msg) {
+  // Decodes `raw` into *msg; false for a message that does not decode, which is skipped
+  // with a warning (one bad message costs that message) unless too many in a row do.
+  bool Convert(SourceMessage& raw, BagMessage* msg) {
     const std::string& topic = raw.connection->topic;
-    const std::string what =
-        "bag '" + path + "' topic " + topic + " message " + std::to_string(index);
     msg->topic = topic;
     msg->stamp = static_cast<double>(raw.time_ns) * 1e-9;
+    const std::string what = Where(topic, msg->stamp);
+    try {
+      Decode(raw, what, msg);
+    } catch (const IoError& e) {
+      if (e.code() != IoErrorCode::kBadMessage && e.code() != IoErrorCode::kCorrupt) throw;
+      if (++bad_in_a_row[topic] >= kMaxBadMessagesInARow) {
+        throw IoError(e.code(), std::string(e.what()) + " (" + std::to_string(bad_in_a_row[topic]) +
+                                    " messages of " + topic + " in a row do not decode)");
+      }
+      ++stats.messages_skipped;
+      WarnListed("undecodable messages", std::string(e.what()) + "; message skipped");
+      return false;
+    }
+    bad_in_a_row[topic] = 0;
+    return true;
+  }
+
+  void Decode(SourceMessage& raw, const std::string& what, BagMessage* msg) {
+    const std::string& topic = raw.connection->topic;
     switch (expected.at(topic)) {
       case MessageType::kImu:
         msg->kind = BagMessageKind::kImu;
         msg->imu = DecodeImu(raw.data, params.imu_acc_scale, what);
-        ++stats.imu;
         break;
       case MessageType::kPoseStamped:
         msg->kind = BagMessageKind::kPose;
         msg->pose = DecodePose(raw.data, what);
-        ++stats.poses;
         break;
       case MessageType::kLivoxCustom:
         msg->kind = BagMessageKind::kLidar;
         msg->scan =
             DecodeLivoxCloud(DecodeLivox(raw.data, what), what, &stats.points_dropped_nonfinite);
-        CountScan(msg->scan);
         break;
       case MessageType::kPointCloud2: {
         msg->kind = BagMessageKind::kLidar;
@@ -84,9 +139,8 @@ struct BagReader::Impl {
           ++stats.scans_without_point_time;
           Warn("topic " + topic +
                ": PointCloud2 without per-point time; scans are taken as "
-               "instantaneous");
+               "instantaneous (no undistortion: expect a worse trajectory while moving)");
         }
-        CountScan(msg->scan);
         break;
       }
       case MessageType::kOdometry:
@@ -94,9 +148,43 @@ struct BagReader::Impl {
     }
   }
 
-  void CountScan(const LidarScan& scan) {
-    ++stats.scans;
-    stats.points += scan.points.size();
+  // Judges a decoded message's times against its neighbours; false to drop it.
+  bool Admit(BagMessage* msg) {
+    double stamp = msg->stamp;
+    if (msg->kind == BagMessageKind::kImu) stamp = msg->imu.time;
+    if (msg->kind == BagMessageKind::kPose) stamp = msg->pose.time;
+    if (msg->kind == BagMessageKind::kLidar) {
+      const std::uint64_t dropped = DropPointTimeOutliers(&msg->scan);
+      if (dropped > 0) {
+        stats.points_dropped_time += dropped;
+        WarnListed("point-time findings",
+                   Where(msg->topic, msg->stamp) + ": " + std::to_string(dropped) +
+                       " points timed over 1 s from the scan's median point time dropped");
+      }
+      stamp = msg->scan.time_end;
+    }
+    const StampGate::Verdict verdict = gate.Judge(msg->topic, stamp, msg->stamp);
+    if (verdict == StampGate::Verdict::kAccept) return true;
+    std::ostringstream ss;
+    ss.precision(15);
+    ss << Where(msg->topic, msg->stamp) << ": stamp " << stamp << " is " << gate.last_jump()
+       << " s off the topic's clock (judged against the bag's record times of its neighbours)";
+    if (verdict == StampGate::Verdict::kClockJumped) {
+      Warn(ss.str() + "; the messages after it agree, so the clock jumped: followed from here");
+      return true;
+    }
+    ++stats.stamps_dropped;
+    WarnListed("outlier stamps", ss.str() + "; message dropped");
+    return false;
+  }
+
+  void Count(const BagMessage& msg) {
+    if (msg.kind == BagMessageKind::kImu) ++stats.imu;
+    if (msg.kind == BagMessageKind::kPose) ++stats.poses;
+    if (msg.kind == BagMessageKind::kLidar) {
+      ++stats.scans;
+      stats.points += msg.scan.points.size();
+    }
   }
 };
 
@@ -131,15 +219,19 @@ BagReader::BagReader(const std::string& path, const BagReaderParams& params)
 BagReader::~BagReader() = default;
 
 bool BagReader::Next(BagMessage* msg) {
-  SourceMessage raw;
-  if (!impl_->source->Next(&raw)) {
-    impl_->CheckMissing();
-    return false;
+  for (;;) {
+    SourceMessage raw;
+    const bool more = impl_->source->Next(&raw);
+    impl_->TakeDamage();
+    if (!more) {
+      impl_->CheckMissing();
+      return false;
+    }
+    if (!impl_->seen.count(raw.connection->topic)) impl_->CheckType(*raw.connection);
+    if (!impl_->Convert(raw, msg) || !impl_->Admit(msg)) continue;
+    impl_->Count(*msg);
+    return true;
   }
-  if (!impl_->seen.count(raw.connection->topic)) impl_->CheckType(*raw.connection);
-  impl_->Convert(raw, msg);
-  ++impl_->index;
-  return true;
 }
 
 const BagStats& BagReader::stats() const { return impl_->stats; }

@@ -46,6 +46,10 @@ struct BagStats {
   std::uint64_t points = 0;                    // kept
   std::uint64_t points_dropped_nonfinite = 0;  // NaN/inf coordinates
   std::uint64_t scans_without_point_time = 0;  // taken as instantaneous at header.stamp
+  std::uint64_t points_dropped_time = 0;       // timed far from the rest of their scan
+  std::uint64_t stamps_dropped = 0;            // messages off their topic's clock
+  std::uint64_t messages_skipped = 0;          // messages that did not decode
+  std::uint64_t damage_skipped = 0;            // damaged chunks and records skipped
   bool indexed = true;  // false: read sequentially (no usable index), in file order
 };
 
@@ -60,12 +64,18 @@ class BagReader {
   BagReader(const BagReader&) = delete;
   BagReader& operator=(const BagReader&) = delete;
 
-  // The next message, or false at the end. Damage throws IoError (kTruncated, kCorrupt,
-  // kBadMessage) after every complete message before it has been returned.
+  // The next message, or false at the end. One bad message costs that message, with a
+  // warning naming its topic and record time: a message that does not decode, a damaged
+  // chunk of an indexed bag (its messages), a stamp off its topic's clock (io/stamp_check.h),
+  // and points timed far from the rest of their scan are skipped and reading goes on.
+  // Truncation, damage the sequential reader meets, and 20 undecodable messages of a topic
+  // in a row throw IoError (kTruncated, kCorrupt, kBadMessage) after every complete
+  // message before it has been returned.
   bool Next(BagMessage* msg);
 
   const BagStats& stats() const;
-  // Non-fatal findings, each once (a cloud without per-point time, a bag without index).
+  // Non-fatal findings, oldest first (a cloud without per-point time, a bag without index,
+  // each skipped message); a caller prints each once and counts them.
   const std::vector<std::string>& warnings() const;
 
  private:

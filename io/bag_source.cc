@@ -43,6 +43,7 @@ class IndexedSource : public BagSource {
     return out;
   }
   bool indexed() const override { return true; }
+  std::vector<std::string> TakeDamage() override { return reader_.TakeDamage(); }
 
  private:
   BagIndexReader reader_;

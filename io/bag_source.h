@@ -32,6 +32,9 @@ class BagSource {
   // Connections known so far: all of them when indexed, those seen so far when scanning.
   virtual std::vector<BagConnection> Connections() const = 0;
   virtual bool indexed() const = 0;
+  // Damage skipped since the last call (a chunk that does not decompress, a bad record), one
+  // description each; reading went on past it.
+  virtual std::vector<std::string> TakeDamage() { return {}; }
 };
 
 // Opens `path` (empty `topics`: all). Throws IoError kFileMissing/kNotABag/kBadVersion.

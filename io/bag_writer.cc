@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include <geometry_msgs/PoseStamped.h>
 #include <livox_ros_driver/CustomMsg.h>
@@ -19,6 +20,7 @@ struct BagWriter::Impl {
   rosbag::Bag bag;
   bool open = false;
   std::map<std::string, std::uint32_t> seq;  // per-topic header.seq
+  std::optional<double> next_record_time;    // RecordNextAt
 
   ros::Time Stamp(double t) const {
     if (!(t > 0.0 && t < 4.0e9)) {
@@ -41,7 +43,8 @@ struct BagWriter::Impl {
   template <typename M>
   void Write(const std::string& topic, double t, const M& msg) {
     if (!open) throw IoError(IoErrorCode::kWriteFailed, "bag '" + path + "' is closed");
-    const ros::Time stamp = Stamp(t);
+    const ros::Time stamp = Stamp(next_record_time.value_or(t));
+    next_record_time.reset();
     try {
       bag.write(topic, stamp, msg);
     } catch (const std::exception& e) {
@@ -190,6 +193,8 @@ void BagWriter::WriteCloud(const std::string& topic, const RawCloud& cloud) {
   const std_msgs::Header header = impl_->Header(topic, cloud.stamp, cloud.frame_id);
   impl_->Write(topic, cloud.stamp, ToRosMsg(RawCloud(cloud), header));
 }
+
+void BagWriter::RecordNextAt(double t) { impl_->next_record_time = t; }
 
 void BagWriter::WriteImu(const std::string& topic, const ImuSample& sample,
                          const std::string& frame_id, double acc_scale) {

@@ -53,6 +53,10 @@ class BagWriter {
   // Any CustomMsg, as given (point_num is not checked), recorded at its stamp.
   void WriteLivoxCloud(const std::string& topic, const LivoxCloud& cloud);
 
+  // Records the next message written at time `t` instead of its own: a stamp that
+  // disagrees with its arrival, as a faulty driver writes it (tests of the reader).
+  void RecordNextAt(double t);
+
   // Writes the index and closes the file; further writes throw. Idempotent.
   void Close();
 

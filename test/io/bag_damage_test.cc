@@ -74,7 +74,10 @@ TEST(BagDamage, TruncationYieldsCompleteMessagesThenTheError) {
   EXPECT_GT(previous, total / 2);
 }
 
-TEST(BagDamage, CorruptChunkBytes) {
+// A damaged chunk costs the messages it holds, not the rest of the bag: they are skipped
+// with a warning naming the file, and every other message is read.
+TEST(BagDamage, CorruptChunkBytesSkipThatChunk) {
+  const int total = ReadAll(GoodBag()).messages;
   for (BagCompression c : {BagCompression::kNone, BagCompression::kLz4, BagCompression::kBz2}) {
     auto bytes = ReadBytes(GoodBag(c));
     if (c == BagCompression::kNone) {
@@ -90,10 +93,20 @@ TEST(BagDamage, CorruptChunkBytes) {
     }
     const std::string path = TempPath("corrupt.bag");
     WriteBytes(path, bytes);
-    const Outcome o = ReadAll(path);
-    EXPECT_TRUE(o.threw) << static_cast<int>(c) << " read " << o.messages;
-    EXPECT_EQ(o.code, IoErrorCode::kCorrupt) << o.what;
-    EXPECT_NE(o.what.find("corrupt.bag"), std::string::npos) << o.what;
+    const BagReaderParams params;
+    BagReader reader(path, params);
+    BagMessage msg;
+    int n = 0;
+    while (reader.Next(&msg)) ++n;
+    EXPECT_LT(n, total) << static_cast<int>(c);
+    EXPECT_GT(n, total / 4) << static_cast<int>(c) << ": the chunks after the damage are read";
+    if (c == BagCompression::kNone) {
+      EXPECT_EQ(n, total - 1) << "one record, one message";
+    }
+    EXPECT_GE(reader.stats().damage_skipped, 1u);
+    ASSERT_FALSE(reader.warnings().empty());
+    EXPECT_NE(reader.warnings()[0].find("corrupt.bag"), std::string::npos);
+    EXPECT_NE(reader.warnings()[0].find("skipped"), std::string::npos) << reader.warnings()[0];
   }
 }
 
@@ -114,7 +127,9 @@ TEST(BagDamage, WrongType) {
   EXPECT_NE(o.what.find("livox_ros_driver/CustomMsg"), std::string::npos) << o.what;
 }
 
-TEST(BagDamage, PointNumDisagreeingWithPoints) {
+// A message that does not decode (here a point_num that disagrees with its points) is
+// skipped with a warning naming its topic and time; the messages after it are read.
+TEST(BagDamage, PointNumDisagreeingWithPointsSkipsThatMessage) {
   const std::string path = TempPath("pn.bag");
   {
     BagWriter w(path);
@@ -125,11 +140,46 @@ TEST(BagDamage, PointNumDisagreeingWithPoints) {
     cloud.points.resize(5);
     cloud.point_num = 6;
     w.WriteLivoxCloud("/livox/lidar", cloud);
+    w.WriteLivox("/livox/lidar", MakeScan(kT0 + 0.1, 10), "livox");
   }
-  const Outcome o = ReadAll(path);
+  const BagReaderParams params;
+  BagReader reader(path, params);
+  BagMessage msg;
+  int scans = 0, imu = 0;
+  while (reader.Next(&msg)) {
+    scans += msg.kind == BagMessageKind::kLidar;
+    imu += msg.kind == BagMessageKind::kImu;
+  }
+  EXPECT_EQ(imu, 1);
+  EXPECT_EQ(scans, 1);
+  EXPECT_EQ(reader.stats().messages_skipped, 1u);
+  ASSERT_EQ(reader.warnings().size(), 1u);
+  const std::string& w = reader.warnings()[0];
+  EXPECT_NE(w.find("point_num 6"), std::string::npos) << w;
+  EXPECT_NE(w.find("topic /livox/lidar at t=1600000000.01"), std::string::npos) << w;
+}
+
+// Every message of a topic failing to decode is not damage but a wrong layout: the reader
+// stops with the error rather than skip the whole topic.
+TEST(BagDamage, ATopicThatNeverDecodesIsAnError) {
+  const std::string path = TempPath("pn_all.bag");
+  {
+    BagWriter w(path);
+    for (int i = 0; i < 30; ++i) {
+      LivoxCloud cloud;
+      cloud.stamp = kT0 + 0.1 * i;
+      cloud.timebase = static_cast<std::uint64_t>(cloud.stamp * 1e9);
+      cloud.points.resize(5);
+      cloud.point_num = 6;
+      w.WriteLivoxCloud("/livox/lidar", cloud);
+    }
+  }
+  BagReaderParams params;
+  params.imu_topic.clear();
+  const Outcome o = ReadAll(path, params);
+  EXPECT_TRUE(o.threw);
   EXPECT_EQ(o.code, IoErrorCode::kBadMessage);
-  EXPECT_NE(o.what.find("point_num 6"), std::string::npos) << o.what;
-  EXPECT_EQ(o.messages, 1);  // the IMU sample before it
+  EXPECT_NE(o.what.find("in a row"), std::string::npos) << o.what;
 }
 
 TEST(BagDamage, NonFinitePointsAreDroppedAndCounted) {
@@ -170,7 +220,8 @@ TEST(BagDamage, UnclosedBagIsReadSequentially) {
   bytes.resize(index_pos);  // drop the index too
   const std::string path = TempPath("unclosed.bag");
   WriteBytes(path, bytes);
-  BagReader reader(path, BagReaderParams{});
+  const BagReaderParams params;
+  BagReader reader(path, params);
   BagMessage msg;
   int n = 0;
   while (reader.Next(&msg)) ++n;

@@ -160,7 +160,7 @@ std::string SmallBag(BagCompression compression) {
 // 16 MB past its chunk buffer (SEGV in rosbag::Bag::readHeaderFromBuffer). The index is now
 // read and checked by ealio: an entry outside its chunk means no usable index, and the chunks
 // are read in file order instead; an entry inside the chunk that is not a message record of
-// its connection is a corrupt bag.
+// its connection is damage that costs that one message.
 TEST(FuzzRegression, DamagedIndexEntryIsNeverFollowedBlindly) {
   for (BagCompression c : {BagCompression::kNone, BagCompression::kLz4, BagCompression::kBz2}) {
     const auto good = ReadBytes(SmallBag(c));
@@ -180,8 +180,8 @@ TEST(FuzzRegression, DamagedIndexEntryIsNeverFollowedBlindly) {
       inside[r.data_pos + 8] ^= 0x01;  // offset +/- 1: inside the chunk, not at a record
       WriteBytes(path, inside);
       const Outcome p = ReadAll(path);
-      EXPECT_TRUE(p.threw) << static_cast<int>(c);
-      EXPECT_EQ(p.code, IoErrorCode::kCorrupt);
+      EXPECT_FALSE(p.threw) << static_cast<int>(c) << ": " << p.what;
+      EXPECT_EQ(p.messages, 43) << static_cast<int>(c);
       break;
     }
   }
