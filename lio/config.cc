@@ -1,6 +1,7 @@
 #include "lio/config.h"
 
 #include <cmath>
+#include <sstream>
 
 namespace ealio::lio {
 namespace {
@@ -173,18 +174,165 @@ void ReadGuard(YamlReader& r, GuardParams* g) {
   r.Read("guard.max_clock_mismatch_scans", &g->max_clock_mismatch_scans);
 }
 
+// Keys without a safe default: an identity extrinsic or a missing topic would run without
+// a word and give a wrong trajectory.
+void RequireKeys(const YamlReader& r) {
+  for (const char* key : {"input.lidar_topic", "input.imu_topic", "input.imu_acc_unit",
+                          "extrinsics.imu_lidar.translation", "extrinsics.imu_lidar.rotation"}) {
+    if (!r.Has(key)) throw ConfigError(r.name() + ": missing required key '" + key + "'");
+  }
+}
+
+// One range rule for the keys of a file: the message names the file, the key, the value and
+// what it must be.
+class RangeCheck {
+ public:
+  explicit RangeCheck(const std::string& file) : file_(file) {}
+  void Positive(const char* key, double v) const { Rule(key, v, "> 0", v > 0.0); }
+  void NonNegative(const char* key, double v) const { Rule(key, v, ">= 0", v >= 0.0); }
+  void AtLeast(const char* key, double v, double lo) const {
+    Rule(key, v, ">= " + Number(lo), v >= lo);
+  }
+  void Within(const char* key, double v, double lo, double hi) const {
+    Rule(key, v, "in [" + Number(lo) + ", " + Number(hi) + "]", v >= lo && v <= hi);
+  }
+  void Rule(const std::string& key, double v, const std::string& rule, bool ok) const {
+    if (!ok) {
+      throw ConfigError(file_ + ": key '" + key + "' is " + Number(v) + ", it must be " + rule);
+    }
+  }
+  void NotEmpty(const char* key, const std::string& v) const {
+    if (v.empty()) throw ConfigError(file_ + ": key '" + std::string(key) + "' must not be empty");
+  }
+
+ private:
+  static std::string Number(double v) {
+    std::ostringstream ss;
+    ss << v;
+    return ss.str();
+  }
+  std::string file_;
+};
+
+void CheckInputAndImuRanges(const RangeCheck& k, const Config& c) {
+  k.NotEmpty("input.lidar_topic", c.input.lidar_topic);
+  k.NotEmpty("input.imu_topic", c.input.imu_topic);
+  k.NonNegative("input.start", c.input.start);
+  const OdometryParams& p = c.odometry;
+  k.Positive("imu.acc_noise", p.imu.acc_noise);
+  k.Positive("imu.gyro_noise", p.imu.gyro_noise);
+  k.Positive("imu.acc_bias_walk", p.imu.acc_bias_walk);
+  k.Positive("imu.gyro_bias_walk", p.imu.gyro_bias_walk);
+  k.Within("imu.gravity", p.imu.gravity, 1.0, 100.0);
+  k.Positive("imu.max_gap", p.max_imu_gap);
+  k.NonNegative("imu.acc_range", p.imu_acc_range);
+  k.NonNegative("imu.gyro_range", p.imu_gyro_range);
+  k.Positive("init.duration", p.init.duration);
+  k.Positive("init.max_acc_std", p.init.max_acc_std);
+  k.Positive("init.max_gyro_std", p.init.max_gyro_std);
+  k.Positive("init.gravity_tolerance", p.init.gravity_tolerance);
+}
+
+void CheckMappingRanges(const RangeCheck& k, const OdometryParams& p) {
+  k.NonNegative("preprocess.min_range", p.preprocess.min_range);
+  k.Rule("preprocess.max_range", p.preprocess.max_range, "> preprocess.min_range",
+         p.preprocess.max_range > p.preprocess.min_range);
+  k.Positive("preprocess.voxel_size", p.preprocess.voxel_size);
+  k.AtLeast("preprocess.min_neighbors", p.preprocess.min_neighbors, 1);
+  k.Within("normals.radii (count)", static_cast<double>(p.normals.radii.size()), 1,
+           mapping::kMaxNormalRadii);
+  for (double radius : p.normals.radii) k.Positive("normals.radii", radius);
+  k.AtLeast("normals.min_neighbors", p.normals.min_neighbors, 3);
+  k.Within("normals.max_angle_deg", p.normals.max_angle_deg, 0.0, 180.0);
+  k.Within("normals.min_planarity", p.normals.min_planarity, 0.0, 1.0);
+  k.Positive("map.voxel_size", p.map.voxel_size);
+  // One downsampled scan fills hundreds of voxels; a smaller map forgets while it registers.
+  k.AtLeast("map.capacity", p.map.capacity, 1000);
+  k.AtLeast("map.num_buckets", p.map.num_buckets, 1);
+  k.AtLeast("map.max_points_per_voxel", p.map.max_points_per_voxel, 1);
+  k.AtLeast("map.min_points_for_covariance", p.map.min_points_for_covariance, 3);
+  k.Within("correspondence.plane_k", p.correspondence.plane_k, 3, mapping::kMaxPlaneNeighbors);
+  k.Positive("correspondence.plane_radius", p.correspondence.plane_radius);
+  k.Positive("correspondence.plane_max_residual", p.correspondence.plane_max_residual);
+  k.Within("correspondence.plane_max_voxel_angle_deg", p.correspondence.plane_max_voxel_angle_deg,
+           0.0, 90.0);
+}
+
+void CheckEstimatorRanges(const RangeCheck& k, const EstimatorParams& e) {
+  k.AtLeast("estimator.window_size", e.window_size, 1);
+  k.AtLeast("estimator.outer_iterations", e.outer_iterations, 1);
+  k.NonNegative("estimator.reassociation_distance", e.reassociation_distance);
+  k.AtLeast("estimator.solver_iterations", e.solver_iterations, 1);
+  k.Positive("estimator.gicp_epsilon", e.gicp.epsilon);
+  k.NonNegative("estimator.gicp_weight", e.gicp.weight);
+  k.NonNegative("estimator.point_to_plane_weight", e.point_to_plane_weight);
+  k.NonNegative("estimator.angle_weight", e.angle.weight);
+  k.Positive("estimator.gicp_loss.scale", e.gicp_loss.scale);
+  k.Positive("estimator.point_to_plane_loss.scale", e.point_to_plane_loss.scale);
+  k.Positive("estimator.angle_loss.scale", e.angle_loss.scale);
+  k.Positive("estimator.max_point_to_plane_distance", e.max_point_to_plane_distance);
+  k.Positive("estimator.max_gicp_distance", e.max_gicp_distance);
+  k.Within("estimator.max_normal_angle_deg", e.max_normal_angle_deg, 0.0, 180.0);
+  k.AtLeast("estimator.min_correspondences", e.min_correspondences, 1);
+  k.Positive("estimator.init_position_sigma", e.init_position_sigma);
+  k.Positive("estimator.init_attitude_sigma", e.init_attitude_sigma);
+  k.Positive("estimator.init_yaw_sigma", e.init_yaw_sigma);
+  k.Positive("estimator.init_velocity_sigma", e.init_velocity_sigma);
+  k.Positive("estimator.init_acc_bias_sigma", e.init_acc_bias_sigma);
+  k.Positive("estimator.init_gyro_bias_sigma", e.init_gyro_bias_sigma);
+}
+
+void CheckDegeneracyAndGuardRanges(const RangeCheck& k, const OdometryParams& p) {
+  k.Within("degeneracy.alpha", p.degeneracy.alpha, 0.0, 1.0);
+  k.Within("degeneracy.gamma", p.degeneracy.gamma, 0.0, 1.0);
+  k.Positive("degeneracy.epsilon", p.degeneracy.epsilon);
+  k.Positive("degeneracy.log_decades", p.degeneracy.log_decades);
+  k.Within("map_update.tau_global", p.map_update.tau_global, 0.0, 1.0);
+  k.Within("map_update.beta", p.map_update.beta, 0.0, 1.0);
+  k.Within("map_update.protect_confidence", p.map_update.protect_confidence, 0.0, 1.0);
+  k.Within("map_update.protect_margin", p.map_update.protect_margin, 0.0, 1.0);
+  k.NonNegative("map_update.max_consecutive_gated", p.max_consecutive_gated);
+  const GuardParams& g = p.guard;
+  k.Positive("guard.max_speed", g.max_speed);
+  k.Positive("guard.max_acc_bias", g.max_acc_bias);
+  k.Positive("guard.max_gyro_bias", g.max_gyro_bias);
+  k.Positive("guard.max_jump", g.max_jump);
+  k.Positive("guard.max_jump_deg", g.max_jump_deg);
+  k.AtLeast("guard.max_solver_failures", g.max_solver_failures, 1);
+  k.Positive("guard.reset_imu_gap", g.reset_imu_gap);
+  k.Positive("guard.reset_velocity_sigma", g.reset_velocity_sigma);
+  k.AtLeast("guard.max_lidar_lost_scans", g.max_lidar_lost_scans, 1);
+  k.Positive("guard.max_lidar_gap", g.max_lidar_gap);
+  k.Positive("guard.max_clock_offset", g.max_clock_offset);
+  k.AtLeast("guard.max_clock_mismatch_scans", g.max_clock_mismatch_scans, 1);
+}
+
+// Every value range-checked at load, so a bad one is named with its file and key before
+// the run starts, not by a module after the first scan.
+void CheckRanges(const std::string& file, const Config& c) {
+  const RangeCheck k(file);
+  CheckInputAndImuRanges(k, c);
+  CheckMappingRanges(k, c.odometry);
+  CheckEstimatorRanges(k, c.odometry.estimator);
+  CheckDegeneracyAndGuardRanges(k, c.odometry);
+}
+
 Config FromReader(YamlReader& r) {
   Config c;
   r.Read("name", &c.name);
   ReadInput(r, &c.input);
   ReadTransform(r, "extrinsics.imu_lidar", &c.odometry.T_imu_lidar);
   ReadTransform(r, "extrinsics.imu_gt", &c.T_imu_gt);
+  c.has_imu_gt = r.Has("extrinsics.imu_gt.translation") && r.Has("extrinsics.imu_gt.rotation");
   ReadImu(r, &c.odometry);
   ReadMapping(r, &c.odometry);
   ReadEstimator(r, &c.odometry);
   ReadDegeneracy(r, &c.odometry);
   ReadGuard(r, &c.odometry.guard);
   r.CheckAllKeysUsed();
+  // After the unknown keys: a misspelt key is named as such, not as the required one missed.
+  RequireKeys(r);
+  CheckRanges(r.name(), c);
   ApplyMode(c.odometry.estimator.mode, &c.odometry);
   return c;
 }

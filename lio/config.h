@@ -1,6 +1,7 @@
 // The configuration file: the one place where YAML becomes the modules' parameter structs.
-// Every key is documented in config/*.yaml; an unknown key, a missing required key or a value
-// of the wrong type is a ConfigError naming the key and the file.
+// Every key is documented in config/*.yaml; an unknown or duplicated key, a missing required
+// key (the topics, the IMU unit, the LiDAR extrinsic), a value of the wrong type or out of its
+// range is a ConfigError naming the key and the file.
 #pragma once
 
 #include <string>
@@ -16,6 +17,7 @@ struct Config {
   io::BagReaderParams input;
   // Ground truth of another frame than the IMU (BotanicGarden: the VLP-16): T_imu_gt.
   Eigen::Isometry3d T_imu_gt = Eigen::Isometry3d::Identity();
+  bool has_imu_gt = false;  // extrinsics.imu_gt given: without it there is no gt frame
   OdometryParams odometry;
 };
 

@@ -1,7 +1,9 @@
 #include "lio/yaml_reader.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -34,6 +36,7 @@ void CollectLeaves(const YAML::Node& node, const std::string& prefix, const std:
   if (depth == kMaxDepth) {
     throw ConfigError(name + ": key '" + prefix + "' is nested too deeply");
   }
+  std::set<std::string> keys;
   for (const auto& kv : node) {
     if (!kv.first.IsScalar()) {
       throw ConfigError(name + ": " +
@@ -41,6 +44,12 @@ void CollectLeaves(const YAML::Node& node, const std::string& prefix, const std:
                         " is a list or a map, not a name");
     }
     const std::string key = kv.first.Scalar();
+    // yaml-cpp keeps the first of two equal keys and ignores the second: whichever the
+    // writer meant, one of them would be silently lost.
+    if (!keys.insert(key).second) {
+      throw ConfigError(name + ": key '" + (prefix.empty() ? key : prefix + "." + key) +
+                        "' appears twice");
+    }
     CollectLeaves(kv.second, prefix.empty() ? key : prefix + "." + key, name, depth + 1, out);
   }
 }
@@ -58,6 +67,10 @@ YAML::Node Parse(const std::string& text, const std::string& name) {
 }
 
 std::string ReadFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ConfigError(path + ": is a directory, not a configuration file");
+  }
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open the configuration file");
   std::stringstream ss;
@@ -65,12 +78,30 @@ std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
+// A configuration file without a single key would run on the defaults of every module,
+// which match no sensor in particular.
+YAML::Node ParseFile(const std::string& path) {
+  YAML::Node root = Parse(ReadFile(path), path);
+  if (!root.IsMap() || root.size() == 0) throw ConfigError(path + ": the file has no keys");
+  return root;
+}
+
 }  // namespace
 
-YamlReader::YamlReader(const std::string& path) : YamlReader(ReadFile(path), path) {}
+YamlReader::YamlReader(const std::string& path)
+    : name_(path), root_(std::make_unique<YAML::Node>(ParseFile(path))) {
+  CheckKeys();
+}
 
 YamlReader::YamlReader(const std::string& text, const std::string& name)
-    : name_(name), root_(std::make_unique<YAML::Node>(Parse(text, name))) {}
+    : name_(name), root_(std::make_unique<YAML::Node>(Parse(text, name))) {
+  CheckKeys();
+}
+
+void YamlReader::CheckKeys() const {
+  std::vector<std::string> leaves;
+  if (root_->IsMap()) CollectLeaves(*root_, "", name_, 0, &leaves);
+}
 
 YamlReader::~YamlReader() = default;
 

@@ -24,7 +24,8 @@ class ConfigError : public std::runtime_error {
 
 class YamlReader {
  public:
-  // Loads `path`; throws ConfigError if it is missing or not valid YAML.
+  // Loads `path`; throws ConfigError if it is missing, a directory, empty or not valid YAML.
+  // Both constructors throw for a key that appears twice in one map.
   explicit YamlReader(const std::string& path);
   // Parses YAML text; `name` stands for the file in messages.
   YamlReader(const std::string& text, const std::string& name);
@@ -55,6 +56,8 @@ class YamlReader {
 
  private:
   std::unique_ptr<YAML::Node> Find(const std::string& key) const;
+  // The structure checks of every key (duplicates, nesting, limits), at load.
+  void CheckKeys() const;
   [[noreturn]] void TypeError(const std::string& key, const std::string& expected) const;
 
   std::string name_;

@@ -42,6 +42,7 @@ TEST(ConfigFuzzRegression, SelfContainingOrExplodingAliasesAreConfigErrors) {
   EXPECT_EQ(ErrorOf(exploding), "fuzz.yaml: more keys than a configuration has");
   // A real alias, the way YAML users share a block, still loads.
   const Config c = ParseConfig(
+      "input: {lidar_topic: /livox/lidar, imu_topic: /livox/imu, imu_acc_unit: g}\n"
       "extrinsics:\n  imu_lidar: &t {translation: [1, 2, 3], rotation: [0, 0, 0, 1]}\n"
       "  imu_gt: *t\n",
       "alias.yaml");
