@@ -1,5 +1,10 @@
 #include "lio/run_writer.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <iomanip>
@@ -42,20 +47,87 @@ std::string Fixed(double v, int digits = 3) {
   return ss.str();
 }
 
+// Takes the folder's lock, or throws RunFolderBusy. flock() is released by the kernel when
+// the process ends, so a killed run never leaves the folder locked.
+int LockFolder(const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/.ealio_run.lock";
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw io::IoError(io::IoErrorCode::kWriteFailed, path + ": cannot be created");
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw RunFolderBusy(dir +
+                        ": another ealio_run is writing into this folder; choose another --out");
+  }
+  return fd;
+}
+
+// A folder that held another run's results keeps none of them: a summary, a map or an
+// evaluation beside this run's trajectory would describe a run that is not this one.
+void RemoveStaleOutputs(const std::string& dir) {
+  for (const std::string& name : RunWriter::RunOutputs()) {
+    for (const std::string& path : {dir + "/" + name, dir + "/" + name + ".tmp"}) {
+      std::error_code ec;
+      std::filesystem::remove(path, ec);
+      if (ec) throw io::IoError(io::IoErrorCode::kWriteFailed, path + ": cannot be removed");
+    }
+  }
+}
+
+// Writes `text` to `path` through a temporary that is renamed only after a checked close:
+// the close flushes the buffer, and a full disk shows only there.
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  std::ofstream out(tmp, std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw io::IoError(io::IoErrorCode::kWriteFailed, tmp + ": write failed (disk full?)");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+// PCL writes a binary PCD through a memory map, where a full disk is a SIGBUS, not an error:
+// the space is checked first.
+void CheckFreeSpace(const std::string& dir, std::uint64_t bytes, const std::string& what) {
+  struct statvfs fs = {};
+  if (::statvfs(dir.c_str(), &fs) != 0) return;  // unknown: let the write report it
+  const std::uint64_t free_bytes = static_cast<std::uint64_t>(fs.f_bavail) * fs.f_frsize;
+  if (free_bytes < bytes) {
+    throw io::IoError(io::IoErrorCode::kWriteFailed, what + ": needs " + std::to_string(bytes) +
+                                                         " bytes, " + std::to_string(free_bytes) +
+                                                         " free on the disk");
+  }
+}
+
 }  // namespace
+
+const std::vector<std::string>& RunWriter::RunOutputs() {
+  static const std::vector<std::string> names = {"trajectory.tum",  "scans.csv",    "summary.json",
+                                                 "map.pcd",         "odometry.bag", "ape.json",
+                                                 "ape_per_pose.csv"};
+  return names;
+}
 
 RunWriter::RunWriter(const std::string& dir, const RunInfo& info,
                      const Eigen::Isometry3d& T_imu_out)
     : dir_(dir),
+      lock_fd_(LockFolder(dir)),
       info_(info),
       T_imu_out_(T_imu_out),
-      trajectory_((std::filesystem::create_directories(dir), dir + "/trajectory.tum")) {
+      trajectory_((RemoveStaleOutputs(dir), dir + "/trajectory.tum")) {
   scans_.open(dir + "/scans.csv", std::ios::trunc);
   if (!scans_) {
     throw io::IoError(io::IoErrorCode::kWriteFailed, dir + "/scans.csv: cannot be created");
   }
   scans_ << CsvHeader() << '\n' << std::flush;
   WriteSummary("running");
+}
+
+RunWriter::~RunWriter() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
 std::string RunWriter::CsvHeader() {
@@ -135,8 +207,9 @@ void RunWriter::WriteSummary(const std::string& status, const std::vector<std::s
     << ",\n  \"window_size\": " << info_.window_size << ",\n  \"scans\": " << totals_.size()
     << ",\n  \"duration_s\": " << Fixed(duration) << ",\n  \"gated_scans\": " << gated_
     << ",\n  \"forced_inserts\": " << forced_ << ",\n  \"imu_only_scans\": " << imu_only_
-    << ",\n  \"warnings\": " << warnings_ << ",\n  \"resets\": " << resets_.size()
-    << ",\n  \"reset_events\": [" << ResetEventsJson() << "]"
+    << ",\n  \"lidar_scans\": " << totals_.size() - imu_only_ << ",\n  \"warnings\": " << warnings_
+    << ",\n  \"resets\": " << resets_.size() << ",\n  \"reset_events\": [" << ResetEventsJson()
+    << "]"
     << ",\n  \"time_ms\": {\"median\": " << Fixed(Percentile(totals_, 0.5))
     << ", \"p99\": " << Fixed(Percentile(totals_, 0.99))
     << ", \"max\": " << Fixed(Percentile(totals_, 1.0)) << "},\n  \"stage_mean_ms\": {"
@@ -149,14 +222,7 @@ void RunWriter::WriteSummary(const std::string& status, const std::vector<std::s
     << ", \"total\": " << Fixed(sums_.total / n) << "},\n  \"notes\": [";
   for (size_t i = 0; i < notes.size(); ++i) j << (i ? ", " : "") << JsonString(notes[i]);
   j << "]\n}\n";
-  // Write then rename, so a reader never sees half a file.
-  const std::string path = dir_ + "/summary.json", tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << j.str();
-    if (!out) throw io::IoError(io::IoErrorCode::kWriteFailed, tmp + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+  WriteFileAtomically(dir_ + "/summary.json", j.str());  // a reader never sees half a file
 }
 
 std::string RunWriter::ResetEventsJson() const {
@@ -178,8 +244,16 @@ void RunWriter::WriteMap(const mapping::VoxelMap& map) {
   });
   // Write then rename, like summary.json: a run killed while writing keeps no half map.
   const std::string path = dir_ + "/map.pcd", tmp = path + ".tmp";
-  io::WritePcd(tmp, points);
-  std::filesystem::rename(tmp, path);
+  try {
+    // 16 bytes a point (x y z intensity) and a header of a few hundred bytes.
+    CheckFreeSpace(dir_, 16 * points.size() + 4096, path);
+    io::WritePcd(tmp, points);
+    std::filesystem::rename(tmp, path);
+  } catch (const std::exception&) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
 }
 
 }  // namespace ealio::lio

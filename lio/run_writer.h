@@ -4,6 +4,7 @@
 #pragma once
 
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +16,12 @@
 
 namespace ealio::lio {
 
+// Another run is writing into the folder (it holds the folder's lock).
+class RunFolderBusy : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct RunInfo {
   std::string bag;
   std::string config;
@@ -25,17 +32,34 @@ struct RunInfo {
 
 class RunWriter {
  public:
-  // Creates `dir` if needed. `T_imu_out` maps the IMU pose to the output frame's pose
-  // (T_world_out = T_world_imu * T_imu_out). Throws io::IoError if files cannot be created.
+  // Creates `dir` if needed and locks it (`.ealio_run.lock`, released when the process ends
+  // however it ends): a second writer into the same folder throws RunFolderBusy before
+  // touching a file. Then removes the outputs an earlier run left (RunOutputs()), so no file
+  // of another run survives beside this one's. `T_imu_out` maps the IMU pose to the output
+  // frame's pose (T_world_out = T_world_imu * T_imu_out). Throws io::IoError if files cannot
+  // be created.
   RunWriter(const std::string& dir, const RunInfo& info, const Eigen::Isometry3d& T_imu_out);
+  ~RunWriter();
+  RunWriter(const RunWriter&) = delete;
+  RunWriter& operator=(const RunWriter&) = delete;
+
+  // The files a run folder may hold from ealio_run and ealio_eval, removed at the start.
+  static const std::vector<std::string>& RunOutputs();
 
   void Add(const Estimate& estimate);
-  // Rewrites summary.json with `status` ("running", "completed", "interrupted", "error: ...").
+  // Rewrites summary.json with `status` ("running", "completed", "degraded", "failed",
+  // "interrupted", "error: ...").
   void WriteSummary(const std::string& status, const std::vector<std::string>& notes = {});
-  // Writes map.pcd with the map's points (to a temporary file renamed into place).
+  // Writes map.pcd with the map's points (to a temporary file renamed into place; on a
+  // failure the temporary is removed and io::IoError thrown).
   void WriteMap(const mapping::VoxelMap& map);
 
+  // Counts a warning not tied to an estimate (the bag reader's, the odometry's before its
+  // first scan) in summary.json's "warnings".
+  void CountWarning() { ++warnings_; }
+
   int scans() const { return static_cast<int>(totals_.size()); }
+  int imu_only_scans() const { return imu_only_; }
   const std::string& dir() const { return dir_; }
 
   static std::string CsvHeader();
@@ -43,6 +67,7 @@ class RunWriter {
 
  private:
   std::string dir_;
+  int lock_fd_ = -1;
   RunInfo info_;
   Eigen::Isometry3d T_imu_out_;
   io::TumWriter trajectory_;

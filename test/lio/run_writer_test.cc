@@ -1,5 +1,7 @@
 #include "lio/run_writer.h"
 
+#include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +12,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "io/io_error.h"
 
 namespace ealio::lio {
 namespace {
@@ -63,6 +67,85 @@ TEST(RunWriter, RecordsRestartsAndTheState) {
   const std::string summary = ReadFile(dir + "/summary.json");
   EXPECT_NE(summary.find("\"resets\": 1"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"reason\": \"imu_gap\""), std::string::npos) << summary;
+  std::filesystem::remove_all(dir);
+}
+
+std::string FreshDir(const std::string& name) {
+  const std::string dir =
+      std::string(EALIO_BINARY_DIR) + "/test_run_writer_" + name + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+const RunInfo kInfo{"b.bag", "c.yaml", "full", "imu", 1};
+
+// Two runs into one folder would interleave their lines: the second is refused before it
+// touches a file, and the folder is free again once the first is done.
+TEST(RunWriter, ASecondWriterIntoTheSameFolderIsRefused) {
+  const std::string dir = FreshDir("lock");
+  {
+    RunWriter first(dir, kInfo, Eigen::Isometry3d::Identity());
+    const std::string summary = ReadFile(dir + "/summary.json");
+    EXPECT_THROW(RunWriter(dir, kInfo, Eigen::Isometry3d::Identity()), RunFolderBusy);
+    EXPECT_EQ(ReadFile(dir + "/summary.json"), summary);
+  }
+  EXPECT_NO_THROW(RunWriter(dir, kInfo, Eigen::Isometry3d::Identity()));
+  std::filesystem::remove_all(dir);
+}
+
+// The outputs of an earlier run (its map, its evaluation, its odometry bag) do not survive
+// into a new run's folder; files that are not a run's are left alone.
+TEST(RunWriter, StaleOutputsAreRemovedAtStart) {
+  const std::string dir = FreshDir("stale");
+  std::filesystem::create_directories(dir);
+  for (const char* name : {"map.pcd", "ape.json", "odometry.bag", "map.pcd.tmp", "notes.txt"})
+    std::ofstream(dir + "/" + name) << "old";
+  RunWriter writer(dir, kInfo, Eigen::Isometry3d::Identity());
+  for (const char* name : {"map.pcd", "ape.json", "odometry.bag", "map.pcd.tmp"})
+    EXPECT_FALSE(std::filesystem::exists(dir + "/" + name)) << name;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/notes.txt"));
+  std::filesystem::remove_all(dir);
+}
+
+// A write that fails at the close (a full disk: here a file-size limit) leaves the previous
+// summary.json whole and no temporary behind, and says so; the same for map.pcd.
+TEST(RunWriter, AFailedWriteKeepsThePreviousFileAndNoTemporary) {
+  const std::string dir = FreshDir("full");
+  RunWriter writer(dir, kInfo, Eigen::Isometry3d::Identity());
+  const std::string before = ReadFile(dir + "/summary.json");
+  ASSERT_GT(before.size(), 100u);
+  mapping::VoxelMapParams params;
+  mapping::VoxelMap map(params);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 20000; ++i) points.emplace_back(0.1 * (i % 200), 0.1 * (i / 200), 1.0);
+  map.Insert(points);
+
+  struct rlimit old_limit = {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+  auto* old_handler = ::signal(SIGXFSZ, SIG_IGN);  // a write past the limit fails, no signal
+  struct rlimit small = old_limit;
+  small.rlim_cur = 4096;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  bool summary_threw = false, map_threw = false;
+  try {
+    writer.WriteSummary("completed", {std::string(20000, 'x')});
+  } catch (const io::IoError&) {
+    summary_threw = true;
+  }
+  try {
+    writer.WriteMap(map);
+  } catch (const std::exception&) {
+    map_threw = true;
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old_limit);
+  ::signal(SIGXFSZ, old_handler);
+
+  EXPECT_TRUE(summary_threw);
+  EXPECT_EQ(ReadFile(dir + "/summary.json"), before);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json.tmp"));
+  EXPECT_TRUE(map_threw);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/map.pcd.tmp"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/map.pcd"));
   std::filesystem::remove_all(dir);
 }
 
