@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <tuple>
 
@@ -159,6 +160,15 @@ std::vector<std::uint8_t> ReadData(std::ifstream& in, std::uint32_t len) {
 }  // namespace
 
 void CheckBagMagic(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    // A pipe (`--bag <(cat x.bag)`) or a directory: bags are read by seeking to their index.
+    throw IoError(IoErrorCode::kFileMissing,
+                  "bag '" + path +
+                      "' is not a regular file (a directory or a pipe); bags are read by "
+                      "seeking, so give the file itself");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(IoErrorCode::kFileMissing, "cannot open bag '" + path + "'");
   char head[kMagicSize] = {};

@@ -83,6 +83,10 @@ struct BagReader::Impl {
   }
 
   void CheckMissing() const {
+    if (source->Connections().empty()) {  // not one topic: naming a missing one would mislead
+      throw IoError(IoErrorCode::kTopicMissing,
+                    "bag '" + path + "' holds no topics at all (an empty or cut bag)");
+    }
     for (const auto& [topic, type] : expected) {
       if (!seen.count(topic)) {
         throw IoError(IoErrorCode::kTopicMissing,

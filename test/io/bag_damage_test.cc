@@ -2,6 +2,7 @@
 // its own code, never a crash, and every complete message before the damage.
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -108,6 +109,21 @@ TEST(BagDamage, CorruptChunkBytesSkipThatChunk) {
     EXPECT_NE(reader.warnings()[0].find("corrupt.bag"), std::string::npos);
     EXPECT_NE(reader.warnings()[0].find("skipped"), std::string::npos) << reader.warnings()[0];
   }
+}
+
+// A bag of nothing but its magic, and a path that is not a file, say what they are rather
+// than name a missing topic or "not a ROS bag".
+TEST(BagDamage, AnEmptyBagOrADirectorySayWhatTheyAre) {
+  const std::string magic = TempPath("magic.bag");
+  WriteBytes(magic, {'#', 'R', 'O', 'S', 'B', 'A', 'G', ' ', 'V', '2', '.', '0', '\n'});
+  const Outcome empty = ReadAll(magic);
+  EXPECT_EQ(empty.code, IoErrorCode::kTopicMissing);
+  EXPECT_NE(empty.what.find("holds no topics at all"), std::string::npos) << empty.what;
+  const std::string dir = TempPath("dir.bag");
+  std::filesystem::create_directories(dir);
+  const Outcome directory = ReadAll(dir);
+  EXPECT_NE(directory.what.find("not a regular file"), std::string::npos) << directory.what;
+  std::filesystem::remove(dir);
 }
 
 TEST(BagDamage, TopicMissingListsTheBagsTopics) {
