@@ -9,6 +9,8 @@
 //                     --out dead_reckoning.tum   (one line)
 //
 // Exits 1 with one message naming the cause on bad input.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -63,14 +65,30 @@ eval::DeadReckoningParams ParamsFromFlags() {
   return params;
 }
 
+// A non-finite sample would turn every pose after it into NaN: it is dropped, and said so.
+std::vector<ealio::ImuSample> FiniteSamples(std::vector<ealio::ImuSample> samples) {
+  const auto bad = [](const ealio::ImuSample& s) {
+    return !(std::isfinite(s.time) && s.acc.allFinite() && s.gyro.allFinite());
+  };
+  const auto kept_end = std::remove_if(samples.begin(), samples.end(), bad);
+  const auto dropped = samples.end() - kept_end;
+  if (dropped > 0) {
+    std::cerr << "ealio_dead_reckon: warning: " << dropped << " non-finite IMU samples of "
+              << FLAGS_imu_topic << " in " << FLAGS_bag << " dropped\n";
+  }
+  samples.erase(kept_end, samples.end());
+  return samples;
+}
+
 int Run() {
   if (FLAGS_bag.empty() || FLAGS_ref.empty() || FLAGS_out.empty()) {
     throw UsageError("--bag, --ref and --out are required");
   }
   const eval::DeadReckoningParams params = ParamsFromFlags();
   const std::vector<StampedPose> reference = io::ReadTum(FLAGS_ref);
+  if (reference.empty()) throw UsageError(FLAGS_ref + ": the reference has no poses");
   const std::vector<StampedPose> track = eval::DeadReckon(
-      io::ReadImuStream(FLAGS_bag, FLAGS_imu_topic, AccScale()), reference, params);
+      FiniteSamples(io::ReadImuStream(FLAGS_bag, FLAGS_imu_topic, AccScale())), reference, params);
   io::WriteTum(FLAGS_out, track);
   std::cout << "wrote " << track.size() << " poses to " << FLAGS_out << "\n";
   return 0;

@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -100,6 +101,42 @@ TEST_F(EvalApp, DeadReckonWritesTheBoundOfAStillImu) {
   const Eigen::Vector3d end = ealio::io::ReadTum((dir_ / "dr.tum").string()).back().p;
   EXPECT_NEAR(end.x(), 0.5 * bias.x() * 100.0, 1e-4);  // written in g as float64
   EXPECT_EQ(end.y(), 0.0);
+}
+
+// One NaN sample in the bag costs that sample, with a warning, not every pose after it.
+TEST_F(EvalApp, DeadReckonDropsANonFiniteSampleAndSaysSo) {
+  if (!fs::exists(kDeadReckon)) GTEST_SKIP() << kDeadReckon << " is not built";
+  {
+    ealio::io::BagWriter bag((dir_ / "nan.bag").string());
+    for (int k = 0; k <= 1000; ++k) {
+      ealio::ImuSample s;
+      s.time = 100.0 + 0.01 * k;
+      s.acc = Eigen::Vector3d(0, 0, 9.80665);
+      if (k == 300) s.acc.x() = std::nan("");
+      bag.WriteImu("/livox/imu", s, "livox_frame", 1.0 / 9.80665);
+    }
+  }
+  std::vector<ealio::StampedPose> ref(11);
+  for (int k = 0; k <= 10; ++k) ref[k].time = 100.0 + k;
+  ealio::io::WriteTum((dir_ / "ref.tum").string(), ref);
+  ASSERT_EQ(RunApp("--bag " + (dir_ / "nan.bag").string() + " --ref " +
+                       (dir_ / "ref.tum").string() + " --out " + (dir_ / "dr.tum").string(),
+                   dir_ / "log.txt", kDeadReckon),
+            0)
+      << ReadAll(dir_ / "log.txt");
+  EXPECT_NE(ReadAll(dir_ / "log.txt").find("1 non-finite IMU samples"), std::string::npos)
+      << ReadAll(dir_ / "log.txt");
+  for (const ealio::StampedPose& p : ealio::io::ReadTum((dir_ / "dr.tum").string())) {
+    EXPECT_TRUE(p.p.allFinite()) << p.time;
+  }
+  // An empty reference is named.
+  std::ofstream(dir_ / "empty.tum").close();
+  EXPECT_EQ(RunApp("--bag " + (dir_ / "nan.bag").string() + " --ref " +
+                       (dir_ / "empty.tum").string() + " --out " + (dir_ / "dr.tum").string(),
+                   dir_ / "log.txt", kDeadReckon),
+            1);
+  EXPECT_NE(ReadAll(dir_ / "log.txt").find("empty.tum"), std::string::npos)
+      << ReadAll(dir_ / "log.txt");
 }
 
 TEST_F(EvalApp, DeadReckonBadInputGivesOneMessageAndExitCodeOne) {
