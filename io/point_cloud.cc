@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <sstream>
 
 #include "io/io_error.h"
 
@@ -119,6 +120,14 @@ bool ResolveConvention(const RawCloud& cloud, TimeConvention c, const std::strin
                     what + ": time field '" + f->name + "' has unsupported datatype " +
                         std::to_string(static_cast<int>(f->type)) + " for its convention");
     }
+    // A float32 holds today's absolute time in steps of 128 s: every point would be timed
+    // wrong, and the scan with them.
+    if (r.absolute && f->type != FieldType::kFloat64) {
+      throw IoError(IoErrorCode::kBadMessage,
+                    what + ": time field '" + f->name +
+                        "' holds absolute seconds and must be float64, not float32 (set "
+                        "input.point_time for this driver)");
+    }
     *spec = TimeSpec{MakeReader(cloud, *f, what), r.name, r.scale, r.absolute};
     return true;
   }
@@ -192,6 +201,22 @@ void CheckSizes(const RawCloud& cloud, const std::string& what) {
   }
 }
 
+// A point's time this far from its header stamp is not a time in the field's unit (a
+// nanosecond count read as seconds, another clock): more than half of a cloud's points so is
+// a wrong convention, not damage.
+constexpr double kMaxPointTimeFromStamp = 3600.0;
+
+void CheckTimeUnit(const TimeSpec& ts, std::uint64_t implausible, std::size_t points,
+                   double example, const std::string& what) {
+  if (implausible * 2 <= points || implausible == 0) return;
+  std::ostringstream ss;
+  ss.precision(15);
+  ss << what << ": time field '" << ts.name << "' gives points " << example
+     << " s from the header stamp: not " << (ts.absolute ? "absolute" : "relative")
+     << " seconds in this convention (nanoseconds?); set input.point_time";
+  throw IoError(IoErrorCode::kBadMessage, ss.str());
+}
+
 }  // namespace
 
 int FieldTypeSize(FieldType type) {
@@ -233,6 +258,8 @@ LidarScan DecodeCloud(const RawCloud& cloud, const CloudDecodeParams& params,
   local.time_field = ts.name;
   double t_min = std::numeric_limits<double>::infinity();
   double t_max = -t_min;
+  std::uint64_t implausible = 0;  // points timed over kMaxPointTimeFromStamp from the stamp
+  double implausible_offset = 0.0;
   // A cloud of zero-width rows has no points, however many rows it claims.
   const std::uint32_t rows = cloud.width == 0 ? 0 : cloud.height;
   for (std::uint32_t row = 0; row < rows; ++row) {
@@ -256,6 +283,10 @@ LidarScan DecodeCloud(const RawCloud& cloud, const CloudDecodeParams& params,
         ++local.points_dropped_nonfinite;
         continue;
       }
+      if (std::abs(p.time - cloud.stamp) > kMaxPointTimeFromStamp) {
+        ++implausible;
+        implausible_offset = p.time - cloud.stamp;
+      }
       if (fi.present()) p.intensity = static_cast<float>(ReadValue(pt, fi, swap));
       if (fr.present()) p.line = ReadLine(pt, fr, swap, what);
       t_min = std::min(t_min, p.time);
@@ -263,6 +294,7 @@ LidarScan DecodeCloud(const RawCloud& cloud, const CloudDecodeParams& params,
       scan.points.push_back(p);
     }
   }
+  CheckTimeUnit(ts, implausible, scan.points.size(), implausible_offset, what);
   scan.time_begin = scan.points.empty() ? cloud.stamp : std::min(t_min, cloud.stamp);
   scan.time_end = scan.points.empty() ? cloud.stamp : std::max(t_max, scan.time_begin);
   if (ts.absolute && !scan.points.empty()) scan.time_begin = t_min;

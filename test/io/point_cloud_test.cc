@@ -106,6 +106,24 @@ void ExpectBad(const RawCloud& c, const std::string& needle) {
   }
 }
 
+// A time field in another unit than its convention's (nanoseconds in a seconds field) or a
+// float32 holding absolute seconds (128 s steps) is a bad message naming the field, not a
+// scan timed somewhere else.
+TEST(PointCloud, TimeFieldsInTheWrongUnitOrTypeAreBadMessages) {
+  const float ns_as_seconds[4] = {0.0f, 2.5e7f, 5e7f, 7.5e7f};
+  ExpectBad(MakeCloud("time", FieldType::kFloat32, ns_as_seconds, 32), "nanoseconds?");
+  const double absolute_ns[4] = {kStamp * 1e9, kStamp * 1e9, kStamp * 1e9, kStamp * 1e9};
+  ExpectBad(MakeCloud("timestamp", FieldType::kFloat64, absolute_ns, 40), "time field 'timestamp'");
+  const float absolute_float[4] = {static_cast<float>(kStamp), static_cast<float>(kStamp),
+                                   static_cast<float>(kStamp), static_cast<float>(kStamp)};
+  ExpectBad(MakeCloud("timestamp", FieldType::kFloat32, absolute_float, 32), "must be float64");
+  // One point's time broken is not a wrong unit: it is left to the reader's outlier check.
+  const float one_bad[4] = {0.0f, 0.025f, 5e7f, 0.075f};
+  EXPECT_EQ(DecodeCloud(MakeCloud("time", FieldType::kFloat32, one_bad, 32), {}, "c", nullptr)
+                .points.size(),
+            4u);
+}
+
 TEST(PointCloud, BadLayoutsThrow) {
   const float t[4] = {0, 0, 0, 0};
   RawCloud c = MakeCloud("time", FieldType::kFloat32, t, 32);
