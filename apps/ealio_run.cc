@@ -3,17 +3,22 @@
 //   ealio_run --bag B --config C --out DIR [--mode full] [--start S --duration D]
 //             [--frame imu|lidar|gt] [--write_bag]
 //
-// Exit codes: 0 completed, 1 a run error (bad bag, write failure), 2 bad arguments or config,
-// 128 + the signal's number when stopped by SIGINT (130, Ctrl-C) or SIGTERM (143). A signal
+// Exit codes (README, "Exit codes"): 0 the run is what was asked (summary "completed"); 1 an
+// input or run error (bad bag, write failure); 2 bad arguments or config, or a folder another
+// run is writing; 3 a degraded run: no scan estimated ("failed") or the LiDAR used in fewer
+// than --min_lidar_share of the scans ("degraded"); 128 + the signal's number when stopped by
+// SIGINT (130, Ctrl-C), SIGTERM (143) or SIGPIPE (141, a closed pipe on stderr). A signal
 // stops the run after the message in hand; the run folder is then finished (map.pcd, summary
 // "interrupted") like any other, and further signals during that are ignored.
 #include <signal.h>
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -23,6 +28,7 @@
 #include "io/bag_writer.h"
 #include "io/io_error.h"
 #include "lio/config.h"
+#include "lio/imu_initializer.h"
 #include "lio/memory_retention.h"
 #include "lio/odometry.h"
 #include "lio/run_writer.h"
@@ -37,8 +43,14 @@ DEFINE_int32(window_size, 0, "sliding-window states (default: the config's)");
 DEFINE_string(frame, "imu", "frame of trajectory.tum: imu, lidar or gt (extrinsics.imu_gt)");
 DEFINE_bool(write_bag, false, "also write the estimate as nav_msgs/Odometry to DIR/odometry.bag");
 DEFINE_bool(progress, true, "show a progress line on stderr");
+DEFINE_double(min_lidar_share, 0.5,
+              "share of the scans the LiDAR must constrain; below it the run is degraded (exit 3)");
 
 namespace {
+
+constexpr int kExitInputError = 1;
+constexpr int kExitUsageError = 2;
+constexpr int kExitDegraded = 3;
 
 // The first signal received; 0 while running. Lock-free, so safe to set in the handler.
 std::atomic<int> g_signal{0};
@@ -49,7 +61,10 @@ void OnSignal(int sig) {
 }
 
 const char* SignalName(int sig) {
-  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
+  return sig == SIGINT    ? "SIGINT"
+         : sig == SIGTERM ? "SIGTERM"
+         : sig == SIGPIPE ? "SIGPIPE"
+                          : "a signal";
 }
 
 void InstallSignalHandlers() {
@@ -59,6 +74,10 @@ void InstallSignalHandlers() {
   action.sa_flags = SA_RESTART;  // the handler stays installed: a second Ctrl-C is harmless
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  // A closed pipe on stderr (`ealio_run ... 2>&1 | head`) stops the run like SIGTERM, with
+  // its folder finished, instead of killing it mid-write; later writes to the pipe fail
+  // quietly.
+  sigaction(SIGPIPE, &action, nullptr);
 }
 
 struct Args {
@@ -66,21 +85,47 @@ struct Args {
   Eigen::Isometry3d T_imu_out = Eigen::Isometry3d::Identity();
 };
 
+bool FlagGiven(const char* name) { return !gflags::GetCommandLineFlagInfoOrDie(name).is_default; }
+
+// A window flag given on the command line must be a finite number of seconds >= 0: NaN or
+// inf would otherwise select nothing, or everything, without a word.
+void CheckSeconds(const char* name, double value) {
+  if (FlagGiven(name) && !(std::isfinite(value) && value >= 0.0)) {
+    throw std::invalid_argument(std::string("--") + name + " must be a finite number of seconds " +
+                                ">= 0, not " + std::to_string(value));
+  }
+}
+
 Args ParseArgs() {
   if (FLAGS_bag.empty() || FLAGS_config.empty() || FLAGS_out.empty()) {
     throw std::invalid_argument("--bag, --config and --out are required (see --help)");
+  }
+  CheckSeconds("start", FLAGS_start);
+  CheckSeconds("duration", FLAGS_duration);
+  if (FlagGiven("window_size") && FLAGS_window_size < 1) {
+    throw std::invalid_argument("--window_size must be at least 1, not " +
+                                std::to_string(FLAGS_window_size));
+  }
+  if (!(FLAGS_min_lidar_share >= 0.0 && FLAGS_min_lidar_share <= 1.0)) {
+    throw std::invalid_argument("--min_lidar_share must be in [0, 1]");
   }
   Args a;
   a.config = ealio::lio::LoadConfig(FLAGS_config);
   if (!FLAGS_mode.empty()) {
     ealio::lio::ApplyMode(ealio::lio::ParseMode(FLAGS_mode), &a.config.odometry);
   }
-  if (FLAGS_start >= 0.0) a.config.input.start = FLAGS_start;
-  if (FLAGS_duration >= 0.0) a.config.input.duration = FLAGS_duration;
-  if (FLAGS_window_size > 0) a.config.odometry.estimator.window_size = FLAGS_window_size;
+  // The ground truth is for evaluation only: the odometry never reads it, so a bag without
+  // it runs all the same.
+  a.config.input.gt_topic.clear();
+  if (FlagGiven("start")) a.config.input.start = FLAGS_start;
+  if (FlagGiven("duration")) a.config.input.duration = FLAGS_duration;
+  if (FlagGiven("window_size")) a.config.odometry.estimator.window_size = FLAGS_window_size;
   if (FLAGS_frame == "lidar") {
     a.T_imu_out = a.config.odometry.T_imu_lidar;
   } else if (FLAGS_frame == "gt") {
+    if (!a.config.has_imu_gt) {
+      throw std::invalid_argument("--frame gt needs extrinsics.imu_gt in " + FLAGS_config);
+    }
     a.T_imu_out = a.config.T_imu_gt;
   } else if (FLAGS_frame != "imu") {
     throw std::invalid_argument("--frame must be imu, lidar or gt, not '" + FLAGS_frame + "'");
@@ -96,32 +141,136 @@ void Progress(const ealio::lio::Estimate& e, int scans, double bag_seconds, doub
                e.has_degeneracy && e.degeneracy.gated ? " gated" : "      ");
 }
 
-// Streams the bag through the odometry; returns the final status for summary.json.
+// Prints a warning and counts it in summary.json.
+void Warn(const std::string& w, ealio::lio::RunWriter* writer) {
+  std::cerr << "\nwarning: " << w << "\n";
+  writer->CountWarning();
+}
+
+// Why the odometry never started, for a run that estimated nothing: it replays the IMU
+// samples the odometry saw into an initialiser of its own, which keeps its last reason.
+class InitWitness {
+ public:
+  explicit InitWitness(const ealio::lio::ImuInitParams& params)
+      : params_(params), initializer_(params) {}
+
+  void Add(const ealio::ImuSample& s) {
+    if (!s.acc.allFinite() || !s.gyro.allFinite() || !std::isfinite(s.time)) return;
+    if (samples_ > 0 && s.time <= last_) return;
+    if (samples_++ == 0) first_ = s.time;
+    last_ = s.time;
+    try {
+      initializer_.Add(s);
+    } catch (const std::exception&) {  // the odometry throws the same error itself
+    }
+  }
+
+  std::string Reason() const {
+    std::ostringstream ss;
+    if (samples_ == 0) return "no IMU sample was read (check input.imu_topic and the window)";
+    ss << "the static IMU initialisation never completed";
+    if (!initializer_.last_rejection().empty()) {
+      ss << ": " << initializer_.last_rejection()
+         << " (it needs init.duration = " << params_.duration
+         << " s of still data; --start may have skipped the still start)";
+    } else {
+      ss << ": the IMU data spans " << last_ - first_
+         << " s, less than init.duration = " << params_.duration << " s";
+    }
+    return ss.str();
+  }
+
+ private:
+  ealio::lio::ImuInitParams params_;
+  ealio::lio::ImuInitializer initializer_;
+  int samples_ = 0;
+  double first_ = 0.0, last_ = 0.0;
+};
+
+// Warns once per stretch of scans the LiDAR does not constrain, even where the guard cannot
+// restart (an empty map): an IMU-only run must never look like a registered one.
+class LidarUseWatch {
+ public:
+  explicit LidarUseWatch(int limit) : limit_(limit) {}
+  void Add(const ealio::lio::Estimate& e, ealio::lio::RunWriter* writer) {
+    run_ = e.lidar_used ? 0 : run_ + 1;
+    if (run_ != limit_) return;
+    std::ostringstream ss;
+    ss.precision(15);
+    ss << "t=" << e.time << ": " << run_ << " scans in a row without LiDAR registration (map "
+       << e.map_voxels << " voxels, " << e.points_downsampled
+       << " usable points in this scan); IMU prediction only";
+    Warn(ss.str(), writer);
+  }
+
+ private:
+  int limit_;
+  int run_ = 0;
+};
+
+// Streams the bag through the odometry; returns "interrupted" or "completed".
 std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWriter* bag_out,
-                ealio::lio::Odometry* odometry) {
+                ealio::lio::Odometry* odometry, InitWitness* witness) {
   ealio::io::BagReader reader(FLAGS_bag, a.config.input);
   const auto wall0 = std::chrono::steady_clock::now();
   double first_stamp = -1.0;
+  LidarUseWatch watch(std::max(1, a.config.odometry.guard.max_lidar_lost_scans));
   odometry->SetCallback([&](const ealio::lio::Estimate& e) {
     writer->Add(e);
     for (const std::string& w : e.warnings) std::cerr << "\nwarning: " << w << "\n";
+    watch.Add(e, writer);
     if (bag_out) bag_out->WriteOdometry("/ealio/odometry", e.state, "world", "imu");
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     Progress(e, writer->scans(), e.time - first_stamp, wall);
   });
   ealio::io::BagMessage msg;
+  size_t reader_warnings = 0;
+  auto reader_news = [&] {  // the reader's findings, each printed and counted once
+    for (; reader_warnings < reader.warnings().size(); ++reader_warnings) {
+      Warn(reader.warnings()[reader_warnings], writer);
+    }
+  };
+  reader_news();
   while (g_signal == 0 && reader.Next(&msg)) {
+    reader_news();
     if (first_stamp < 0.0) first_stamp = msg.stamp;
     if (msg.kind == ealio::io::BagMessageKind::kImu) {
+      if (!odometry->initialized()) witness->Add(msg.imu);
       odometry->AddImu(msg.imu);
     } else if (msg.kind == ealio::io::BagMessageKind::kLidar) {
       odometry->AddScan(msg.scan);
     }
-    for (const std::string& w : odometry->TakeWarnings()) std::cerr << "\nwarning: " << w << "\n";
+    for (const std::string& w : odometry->TakeWarnings()) Warn(w, writer);
   }
+  reader_news();
   if (FLAGS_progress) std::fprintf(stderr, "\n");
   return g_signal != 0 ? "interrupted" : "completed";
+}
+
+// A completed run that is not what was asked: "failed" (no scan estimated) or "degraded"
+// (the LiDAR constrained too few scans), with the reason as a note.
+std::string JudgeCompletedRun(const ealio::lio::RunWriter& writer,
+                              const ealio::lio::Odometry& odometry, const InitWitness& witness,
+                              std::vector<std::string>* notes) {
+  const int scans = writer.scans(), used = scans - writer.imu_only_scans();
+  if (scans == 0) {
+    notes->push_back("no scan estimated: " +
+                     (odometry.initialized()
+                          ? std::string("no LiDAR scan after the IMU initialisation (check "
+                                        "input.lidar_topic, the window and the per-point times)")
+                          : witness.Reason()));
+    return "failed";
+  }
+  if (used < FLAGS_min_lidar_share * scans) {
+    std::ostringstream ss;
+    ss << "the LiDAR constrained " << used << " of " << scans << " scans, fewer than "
+       << FLAGS_min_lidar_share * 100 << " % (--min_lidar_share): the trajectory is mostly "
+       << "IMU prediction";
+    notes->push_back(ss.str());
+    return "degraded";
+  }
+  return "completed";
 }
 
 }  // namespace
@@ -133,44 +282,67 @@ int main(int argc, char** argv) {
   ealio::lio::RetainFreedMemory();  // no page faults on every scan's buffers
 
   Args args;
+  std::unique_ptr<ealio::lio::Odometry> odometry;
   try {
     args = ParseArgs();
   } catch (const std::exception& e) {
     std::cerr << "ealio_run: " << e.what() << "\n";
-    return 2;
+    return kExitUsageError;
+  }
+  try {  // the modules' own checks of their parameters, which the config's ranges cover
+    odometry = std::make_unique<ealio::lio::Odometry>(args.config.odometry);
+  } catch (const std::exception& e) {
+    std::cerr << "ealio_run: " << FLAGS_config << ": " << e.what() << "\n";
+    return kExitUsageError;
   }
   std::unique_ptr<ealio::lio::RunWriter> writer;
-  std::unique_ptr<ealio::lio::Odometry> odometry;
+  InitWitness witness(args.config.odometry.init);
   int code = 0;
   std::string status;
+  std::vector<std::string> notes;
   try {
     ealio::lio::RunInfo info{FLAGS_bag, FLAGS_config,
                              ealio::lio::ToString(args.config.odometry.estimator.mode), FLAGS_frame,
                              args.config.odometry.estimator.window_size};
     writer = std::make_unique<ealio::lio::RunWriter>(FLAGS_out, info, args.T_imu_out);
-    odometry = std::make_unique<ealio::lio::Odometry>(args.config.odometry);
     std::unique_ptr<ealio::io::BagWriter> bag_out;
     if (FLAGS_write_bag)
       bag_out = std::make_unique<ealio::io::BagWriter>(FLAGS_out + "/odometry.bag");
-    status = Run(args, writer.get(), bag_out.get(), odometry.get());
-    if (status == "interrupted") code = 128 + g_signal;
+    status = Run(args, writer.get(), bag_out.get(), odometry.get(), &witness);
+    if (status == "interrupted") {
+      code = 128 + g_signal;
+      notes.push_back(std::string("stopped by ") + SignalName(g_signal));
+    } else {
+      status = JudgeCompletedRun(*writer, *odometry, witness, &notes);
+      if (status != "completed") code = kExitDegraded;
+    }
+  } catch (const ealio::lio::RunFolderBusy& e) {  // nothing of the other run is touched
+    std::cerr << "ealio_run: " << e.what() << "\n";
+    return kExitUsageError;
   } catch (const std::exception& e) {
     std::cerr << "\nealio_run: " << e.what() << "\n";
     status = std::string("error: ") + e.what();
-    code = 1;
+    code = kExitInputError;
   }
-  // Whatever happened, keep what the run has: the map and the summary.
+  for (const std::string& n : notes) std::cerr << "ealio_run: " << status << ": " << n << "\n";
+  if (!writer) return code;
+  // Whatever happened, keep what the run has: the map, then the summary, which says if the
+  // map could not be written.
   try {
-    if (odometry && writer) writer->WriteMap(odometry->map());
-    std::vector<std::string> notes;
-    if (status == "interrupted") notes.push_back(std::string("stopped by ") + SignalName(g_signal));
-    if (writer) writer->WriteSummary(status, notes);
+    writer->WriteMap(odometry->map());
   } catch (const std::exception& e) {
-    std::cerr << "ealio_run: could not finish the outputs: " << e.what() << "\n";
-    code = code ? code : 1;
+    std::cerr << "ealio_run: could not write the map: " << e.what() << "\n";
+    if (code == 0 || code == kExitDegraded) status = std::string("error: ") + e.what();
+    notes.push_back(std::string("map.pcd not written: ") + e.what());
+    code = code ? code : kExitInputError;
   }
-  if (writer)
-    std::cerr << "ealio_run: " << status << ", " << writer->scans() << " scans -> " << FLAGS_out
-              << "\n";
+  try {
+    writer->WriteSummary(status, notes);
+  } catch (const std::exception& e) {
+    std::cerr << "ealio_run: could not write the summary: " << e.what() << "\n";
+    code = code ? code : kExitInputError;
+  }
+  std::cerr << "ealio_run: " << status << ", " << writer->scans() << " scans -> " << FLAGS_out
+            << "\n";
   return code;
 }

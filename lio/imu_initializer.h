@@ -28,13 +28,16 @@ class ImuInitializer {
 
   // Adds a sample; returns the initial state once `duration` of still data is collected.
   // While the platform moves, the window restarts. Throws std::runtime_error when the mean
-  // specific force is far from the configured gravity (e.g. acceleration in g read as m/s^2).
+  // specific force is far from the configured gravity (e.g. acceleration in g read as m/s^2):
+  // at rest beyond gravity_tolerance, moving or not beyond a factor of 3.
   std::optional<ImuInitResult> Add(const ImuSample& sample);
 
   // The reason the last window was restarted, empty if none.
   const std::string& last_rejection() const { return last_rejection_; }
 
  private:
+  [[noreturn]] void ThrowUnitError(const Eigen::Vector3d& acc_mean) const;
+
   ImuInitParams params_;
   std::vector<ImuSample> window_;
   std::string last_rejection_;

@@ -149,11 +149,45 @@ TEST_P(EalioRunSignal, StopsPromptlyAndKeepsAConsistentRunFolder) {
 INSTANTIATE_TEST_SUITE_P(Signals, EalioRunSignal,
                          ::testing::Values(SignalCase{"SIGINT", SIGINT, 130, false},
                                            SignalCase{"SIGTERM", SIGTERM, 143, false},
+                                           // The reader of a pipe on stderr went away.
+                                           SignalCase{"SIGPIPE", SIGPIPE, 141, false},
                                            // Ctrl-C pressed again while the outputs are written.
                                            SignalCase{"SIGINT", SIGINT, 130, true}),
                          [](const ::testing::TestParamInfo<SignalCase>& info) {
                            return CaseName(info.param);
                          });
+
+// A second run into a folder another run is writing is refused (exit 2) and leaves the
+// first run's files alone.
+TEST(EalioRunFolder, ASecondRunIntoABusyFolderIsRefused) {
+  const auto& seq = LongSequence();
+  const fs::path out = fs::temp_directory_path() / ("ealio_run_busy" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string run_dir = (out / "run").string();
+  const std::string config = std::string(EALIO_SOURCE_DIR) + "/config/sim_avia.yaml";
+  ChildProcess run({std::string(EALIO_BINARY_DIR) + "/apps/ealio_run", "--bag", seq.output.bag,
+                    "--config", config, "--out", run_dir, "--progress=false"},
+                   (out / "log.txt").string());
+  ASSERT_TRUE(run.started());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (ReadLines(run_dir + "/trajectory.tum").size() < 3 && run.Running() &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  ASSERT_TRUE(run.Running());
+  const testing::CommandResult second = testing::RunCommand(
+      std::string(EALIO_BINARY_DIR) + "/apps/ealio_run --bag " + seq.output.bag + " --config " +
+      config + " --out " + run_dir + " --progress=false");
+  EXPECT_EQ(second.exit_code, 2) << second.output;
+  EXPECT_NE(second.output.find("another ealio_run"), std::string::npos) << second.output;
+  run.Signal(SIGTERM);
+  ASSERT_TRUE(run.WaitFor(milliseconds(10000)));
+  EXPECT_EQ(run.exit_code(), 143);
+  const std::vector<std::string> rows = ReadLines(run_dir + "/scans.csv");
+  EXPECT_EQ(rows.size(), io::ReadTum(run_dir + "/trajectory.tum").size() + 1);
+  fs::remove_all(out);
+}
 
 }  // namespace
 }  // namespace ealio

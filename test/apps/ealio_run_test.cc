@@ -1,4 +1,5 @@
 // ealio_run as a user runs it: exit codes, messages and the run folder.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -6,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "../lio/sim_fixture.h"
+#include "io/bag_writer.h"
 #include "io/trajectory.h"
 #include "test/common/run_command.h"
 
@@ -83,6 +85,147 @@ TEST(EalioRun, ConfigErrorsNameTheKey) {
   EXPECT_NE(mode.output.find("fastest"), std::string::npos) << mode.output;
   const CommandResult none = RunApp("");
   EXPECT_EQ(none.exit_code, 2);
+  fs::remove_all(out);
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// The short demo with `extra` arguments, into a fresh folder named `name`.
+CommandResult RunShortDemo(const std::string& name, const std::string& extra,
+                           std::string* out_dir = nullptr) {
+  const std::string out = TempDir(name);
+  if (out_dir) *out_dir = out;
+  return RunApp("--bag " + lio::testing::ShortDemoSequence().output.bag + " --config " + Config() +
+                " --out " + out + " --progress=false " + extra);
+}
+
+// A run that estimates nothing is not "completed": it exits 3 and says why the odometry
+// never started (the still start skipped, too little data, a window past the end).
+TEST(EalioRun, ARunWithoutScansFailsAndSaysWhy) {
+  struct Case {
+    const char* args;
+    const char* reason;
+  };
+  for (const Case& c : {Case{"--start 4", "not still"}, Case{"--duration 0.05", "spans"},
+                        Case{"--start 1000", "no IMU sample"}}) {
+    std::string out;
+    const CommandResult r = RunShortDemo("noscan", c.args, &out);
+    EXPECT_EQ(r.exit_code, 3) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.reason), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_NE(ReadText(out + "/summary.json").find("\"status\": \"failed\""), std::string::npos)
+        << c.args;
+    fs::remove_all(out);
+  }
+}
+
+// Window flags that are not a number of seconds, and a negative window, are usage errors,
+// not silently the defaults.
+TEST(EalioRun, BadWindowFlagsAreUsageErrors) {
+  for (const char* args : {"--start nan", "--start inf", "--duration -1", "--duration nan",
+                           "--window_size -3", "--window_size 0"}) {
+    std::string out;
+    const CommandResult r = RunShortDemo("badflag", args, &out);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    fs::remove_all(out);
+  }
+}
+
+// A LiDAR whose every point is unusable (here: all inside the blind zone, as a LiDAR that
+// reports every point at its origin) leaves an IMU-only trajectory: warned, and a degraded
+// run (exit 3), never "completed".
+TEST(EalioRun, AnUnusedLidarIsADegradedRun) {
+  const std::string out = TempDir("blind");
+  fs::create_directories(out);
+  std::string yaml = ReadText(Config());
+  const std::string key = "min_range: 1.0", blind = "min_range: 140.0";
+  ASSERT_NE(yaml.find(key), std::string::npos);
+  yaml.replace(yaml.find(key), key.size(), blind);
+  std::ofstream(out + "/blind.yaml") << yaml;
+  const CommandResult r =
+      RunApp("--bag " + lio::testing::ShortDemoSequence().output.bag + " --config " + out +
+             "/blind.yaml --out " + out + "/run --progress=false");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("without LiDAR registration"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the LiDAR constrained 0 of"), std::string::npos) << r.output;
+  EXPECT_NE(ReadText(out + "/run/summary.json").find("\"status\": \"degraded\""),
+            std::string::npos);
+  fs::remove_all(out);
+}
+
+// Replace the first "key: value" line of `key` in `yaml` by "key: value".
+void SetKey(std::string* yaml, const std::string& key, const std::string& value) {
+  const size_t at = yaml->find(key + ":");
+  ASSERT_NE(at, std::string::npos) << key;
+  yaml->replace(at, yaml->find('\n', at) - at, key + ": " + value);
+}
+
+// What the bag reader finds (here: a PointCloud2 without per-point time) is printed and
+// counted in summary.json, not kept to itself.
+TEST(EalioRun, ReaderWarningsArePrintedAndCounted) {
+  const std::string out = TempDir("reader");
+  fs::create_directories(out);
+  {
+    io::BagWriter bag(out + "/cloud.bag");
+    for (int k = 0; k < 600; ++k) {
+      ImuSample s;
+      s.time = 100.0 + 0.005 * k;
+      s.acc = Eigen::Vector3d(0, 0, 9.80665);
+      bag.WriteImu("/livox/imu", s, "imu", 1.0 / 9.80665);
+      if (k % 20 != 19) continue;
+      LidarScan scan;
+      scan.time_begin = scan.time_end = s.time;
+      for (int i = 0; i < 400; ++i) {
+        LidarPoint p;
+        p.p_lidar = Eigen::Vector3f(5.0f + 0.01f * i, std::sin(0.1f * i), 1.0f);
+        p.time = s.time;
+        scan.points.push_back(p);
+      }
+      bag.WritePointCloud2("/points", scan, "lidar");
+    }
+  }
+  std::string yaml = ReadText(Config());
+  SetKey(&yaml, "lidar_topic", "/points");
+  SetKey(&yaml, "lidar_format", "pointcloud2");
+  SetKey(&yaml, "point_time", "none");
+  std::ofstream(out + "/cloud.yaml") << yaml;
+  const CommandResult r = RunApp("--bag " + out + "/cloud.bag --config " + out +
+                                 "/cloud.yaml --out " + out + "/run --progress=false");
+  EXPECT_NE(r.output.find("warning: topic /points: PointCloud2 without per-point time"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(ReadText(out + "/run/summary.json").find("\"warnings\": 0,"), std::string::npos);
+  fs::remove_all(out);
+}
+
+// input.gt_topic is for evaluation only: a bag without it runs all the same.
+TEST(EalioRun, ABagWithoutTheGroundTruthTopicRuns) {
+  const std::string out = TempDir("nogt");
+  fs::create_directories(out);
+  std::string yaml = ReadText(Config());
+  SetKey(&yaml, "gt_topic", "/no_such_topic");
+  std::ofstream(out + "/nogt.yaml") << yaml;
+  const CommandResult r =
+      RunApp("--bag " + lio::testing::ShortDemoSequence().output.bag + " --config " + out +
+             "/nogt.yaml --out " + out + "/run --progress=false --duration 3");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  fs::remove_all(out);
+}
+
+// `ealio_run ... 2>&1 | head -c 300`: the closed pipe stops the run like SIGTERM, and the
+// folder is finished (summary "interrupted" by SIGPIPE, a map), not left "running".
+TEST(EalioRun, AClosedPipeStopsTheRunAndFinishesTheFolder) {
+  const std::string out = TempDir("pipe");
+  const CommandResult r =
+      RunApp("--bag " + lio::testing::ShortDemoSequence().output.bag + " --config " + Config() +
+             " --out " + out + " --progress=true 2>&1 | head -c 300 > /dev/null");
+  EXPECT_EQ(r.exit_code, 0) << r.output;  // head's
+  const std::string summary = ReadText(out + "/summary.json");
+  EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("SIGPIPE"), std::string::npos) << summary;
+  EXPECT_TRUE(fs::exists(out + "/map.pcd"));
   fs::remove_all(out);
 }
 
