@@ -15,6 +15,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -51,6 +52,8 @@ namespace {
 constexpr int kExitInputError = 1;
 constexpr int kExitUsageError = 2;
 constexpr int kExitDegraded = 3;
+// odometry.bag's chunk size: about 25 estimates, 2.5 s of a 10 Hz LiDAR.
+constexpr std::uint32_t kOdometryChunkBytes = 16 * 1024;
 
 // The first signal received; 0 while running. Lock-free, so safe to set in the handler.
 std::atomic<int> g_signal{0};
@@ -306,8 +309,10 @@ int main(int argc, char** argv) {
                              args.config.odometry.estimator.window_size};
     writer = std::make_unique<ealio::lio::RunWriter>(FLAGS_out, info, args.T_imu_out);
     std::unique_ptr<ealio::io::BagWriter> bag_out;
-    if (FLAGS_write_bag)
-      bag_out = std::make_unique<ealio::io::BagWriter>(FLAGS_out + "/odometry.bag");
+    if (FLAGS_write_bag) {  // small uncompressed chunks: a killed run keeps all but the last
+      bag_out = std::make_unique<ealio::io::BagWriter>(
+          FLAGS_out + "/odometry.bag", ealio::io::BagCompression::kNone, kOdometryChunkBytes);
+    }
     status = Run(args, writer.get(), bag_out.get(), odometry.get(), &witness);
     if (status == "interrupted") {
       code = 128 + g_signal;

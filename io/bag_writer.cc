@@ -137,12 +137,13 @@ geometry_msgs::Vector3 ToVector3(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-BagWriter::BagWriter(const std::string& path, BagCompression compression)
+BagWriter::BagWriter(const std::string& path, BagCompression compression, std::uint32_t chunk_bytes)
     : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   try {
     impl_->bag.open(path, rosbag::bagmode::Write);
     impl_->bag.setCompression(ToRos(compression));
+    if (chunk_bytes > 0) impl_->bag.setChunkThreshold(chunk_bytes);
   } catch (const std::exception& e) {
     throw IoError(IoErrorCode::kWriteFailed,
                   "cannot create bag '" + path + "': " + std::string(e.what()));

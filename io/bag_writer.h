@@ -3,6 +3,7 @@
 // rosbag_storage does the file format.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -22,7 +23,11 @@ enum class BagCompression { kNone, kBz2, kLz4 };
 class BagWriter {
  public:
   // Creates (truncates) the bag at `path`. Throws IoError(kWriteFailed) if it cannot.
-  explicit BagWriter(const std::string& path, BagCompression compression = BagCompression::kLz4);
+  // `chunk_bytes` > 0 closes a chunk at that size instead of rosbag's 768 kB: a writer that
+  // may be killed loses at most its open chunk, and a reader of the unindexed bag gets every
+  // chunk before it.
+  explicit BagWriter(const std::string& path, BagCompression compression = BagCompression::kLz4,
+                     std::uint32_t chunk_bytes = 0);
   ~BagWriter();  // closes the bag
   BagWriter(const BagWriter&) = delete;
   BagWriter& operator=(const BagWriter&) = delete;

@@ -6,12 +6,15 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
 
 #include "../lio/sim_fixture.h"
+#include "io/bag_format.h"
+#include "io/io_error.h"
 #include "io/pcd.h"
 #include "io/trajectory.h"
 #include "test/common/run_command.h"
@@ -156,6 +159,41 @@ INSTANTIATE_TEST_SUITE_P(Signals, EalioRunSignal,
                          [](const ::testing::TestParamInfo<SignalCase>& info) {
                            return CaseName(info.param);
                          });
+
+// SIGKILL gives no chance to close odometry.bag: its index is never written, and the
+// estimates of every chunk closed before the kill are still read (in file order).
+TEST(EalioRunFolder, OdometryBagKeepsItsEstimatesThroughSigkill) {
+  const auto& seq = LongSequence();
+  const fs::path out = fs::temp_directory_path() / ("ealio_run_kill" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string run_dir = (out / "run").string();
+  ChildProcess run({std::string(EALIO_BINARY_DIR) + "/apps/ealio_run", "--bag", seq.output.bag,
+                    "--config", std::string(EALIO_SOURCE_DIR) + "/config/sim_avia.yaml", "--out",
+                    run_dir, "--progress=false", "--write_bag"},
+                   (out / "log.txt").string());
+  ASSERT_TRUE(run.started());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (ReadLines(run_dir + "/trajectory.tum").size() < 60 && run.Running() &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  ASSERT_TRUE(run.Running());
+  run.Signal(SIGKILL);
+  ASSERT_TRUE(run.WaitFor(milliseconds(10000)));
+  const size_t poses = ReadLines(run_dir + "/trajectory.tum").size();
+  io::BagRecordScanner scanner(run_dir + "/odometry.bag");
+  io::RawBagMessage msg;
+  size_t read = 0;
+  try {
+    while (scanner.Next(&msg)) ++read;
+  } catch (const io::IoError&) {  // the chunk open at the kill
+  }
+  std::cout << "odometry.bag after SIGKILL: " << read << " of " << poses << " estimates\n";
+  EXPECT_GE(read + 40, poses);
+  EXPECT_GT(read, 0u);
+  fs::remove_all(out);
+}
 
 // A second run into a folder another run is writing is refused (exit 2) and leaves the
 // first run's files alone.
