@@ -23,12 +23,13 @@ constexpr double kMaxPointTimeFromMedian = 1.0;
 std::uint64_t DropPointTimeOutliers(LidarScan* scan);
 
 // Per topic, the offset of the message stamps from the bag's record times. A message whose
-// offset leaves the topic's by more than `tolerance` is an outlier and dropped; when
+// offset leaves the topic's by more than `tolerance` is an outlier and dropped (2 s: above
+// the jitter of a recorder's queue, below a gap the odometry would restart across); when
 // `confirmations` messages in a row agree on a new offset, the topic's clock really jumped
 // and the new offset is followed from the next message on.
 class StampGate {
  public:
-  explicit StampGate(double tolerance = 1.0, int confirmations = 5)
+  explicit StampGate(double tolerance = 2.0, int confirmations = 5)
       : tolerance_(tolerance), confirmations_(confirmations) {}
 
   enum class Verdict { kAccept, kDrop, kClockJumped };
