@@ -50,9 +50,13 @@ struct UsageError : std::runtime_error {
 };
 
 std::vector<StampedPose> ReadTrajectory(const std::string& path) {
-  if (FLAGS_format == "tum") return io::ReadTum(path);
-  if (FLAGS_format == "kitti") return io::ReadKitti(path);
-  throw UsageError("--format must be tum or kitti, not \"" + FLAGS_format + "\"");
+  if (FLAGS_format != "tum" && FLAGS_format != "kitti") {
+    throw UsageError("--format must be tum or kitti, not \"" + FLAGS_format + "\"");
+  }
+  std::vector<StampedPose> poses = FLAGS_format == "tum" ? io::ReadTum(path) : io::ReadKitti(path);
+  // Named here: the evaluation only knows it as the estimate or the reference.
+  if (poses.empty()) throw io::IoError(io::IoErrorCode::kBadFormat, path + ": holds no poses");
+  return poses;
 }
 
 eval::EvalParams ParamsFromFlags() {

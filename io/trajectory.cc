@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "io/io_error.h"
@@ -10,6 +11,10 @@ namespace ealio::io {
 namespace {
 
 std::ifstream OpenForReading(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {  // opens, and reads as an empty file
+    throw IoError(IoErrorCode::kFileMissing, "'" + path + "' is a directory, not a trajectory");
+  }
   std::ifstream in(path);
   if (!in) throw IoError(IoErrorCode::kFileMissing, "cannot open '" + path + "' for reading");
   return in;

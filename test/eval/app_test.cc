@@ -71,6 +71,13 @@ TEST_F(EvalApp, BadInputGivesOneMessageAndExitCodeOne) {
   EXPECT_NE(ReadAll(log).find("no matching timestamps"), std::string::npos) << ReadAll(log);
   EXPECT_EQ(RunApp("--est " + kData + "est.tum --ref " + kData + "ref.tum --align affine", log), 1);
   EXPECT_EQ(RunApp("--est " + kData + "est.tum", log), 1);
+  // An empty file or a directory is named, not "the estimate".
+  std::ofstream(dir_ / "empty.tum").close();
+  EXPECT_EQ(RunApp("--est " + (dir_ / "empty.tum").string() + " --ref " + kData + "ref.tum", log),
+            1);
+  EXPECT_NE(ReadAll(log).find("empty.tum"), std::string::npos) << ReadAll(log);
+  EXPECT_EQ(RunApp("--est " + dir_.string() + " --ref " + kData + "ref.tum", log), 1);
+  EXPECT_NE(ReadAll(log).find("is a directory"), std::string::npos) << ReadAll(log);
 }
 
 // An IMU standing still for 10 s with a bias, written in g as the Livox IMU writes it, and a
