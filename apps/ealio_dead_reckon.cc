@@ -8,7 +8,7 @@
 //                     --bias_acc "bx by bz" [--bias_acc_end "..."] [--axis "1 0 0"]
 //                     --out dead_reckoning.tum   (one line)
 //
-// Exits 1 with one message naming the cause on bad input.
+// Exits 1 with one message naming the cause on bad input, 2 on a usage error.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -86,7 +86,9 @@ int Run() {
   }
   const eval::DeadReckoningParams params = ParamsFromFlags();
   const std::vector<StampedPose> reference = io::ReadTum(FLAGS_ref);
-  if (reference.empty()) throw UsageError(FLAGS_ref + ": the reference has no poses");
+  if (reference.empty()) {
+    throw io::IoError(io::IoErrorCode::kBadFormat, FLAGS_ref + ": the reference has no poses");
+  }
   const std::vector<StampedPose> track = eval::DeadReckon(
       FiniteSamples(io::ReadImuStream(FLAGS_bag, FLAGS_imu_topic, AccScale())), reference, params);
   io::WriteTum(FLAGS_out, track);
@@ -106,10 +108,12 @@ int main(int argc, char** argv) {
     return Run();
   } catch (const eval::EvalError& e) {
     std::cerr << "ealio_dead_reckon: " << eval::ToString(e.code()) << ": " << e.what() << "\n";
+    if (e.code() == eval::EvalErrorCode::kBadParameter) return 2;  // a flag, not the data
   } catch (const io::IoError& e) {
     std::cerr << "ealio_dead_reckon: " << io::ToString(e.code()) << ": " << e.what() << "\n";
-  } catch (const UsageError& e) {
+  } catch (const UsageError& e) {  // the rule of every tool: a usage error is 2
     std::cerr << "ealio_dead_reckon: " << e.what() << " (see --help)\n";
+    return 2;
   }
   return 1;
 }

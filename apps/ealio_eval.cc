@@ -6,7 +6,8 @@
 //              --extrinsic "x y z qx qy qz qw" --align origin --out run   (one line)
 //
 // Writes <out>/ape.json and <out>/ape_per_pose.csv and prints a table. Exits 1 with one
-// message naming the cause on bad input (missing or malformed file, no matched poses, ...).
+// message naming the cause on bad input (missing or malformed file, no matched poses, ...),
+// 2 on a usage error (a missing or bad flag).
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -86,7 +87,8 @@ int Run() {
                                            ? io::ReadPoseStream(FLAGS_ref_bag, FLAGS_ref_topic)
                                            : ReadTrajectory(FLAGS_ref);
   if (ref.empty() && !FLAGS_ref_bag.empty()) {
-    throw UsageError("no poses on " + FLAGS_ref_topic + " in " + FLAGS_ref_bag);
+    throw io::IoError(io::IoErrorCode::kBadFormat,
+                      "no poses on " + FLAGS_ref_topic + " in " + FLAGS_ref_bag);
   }
   const eval::EvalResult result = eval::Evaluate(est, ref, params);
   std::cout << eval::FormatTable(result);
@@ -117,10 +119,12 @@ int main(int argc, char** argv) {
     return Run();
   } catch (const eval::EvalError& e) {
     std::cerr << "ealio_eval: " << eval::ToString(e.code()) << ": " << e.what() << "\n";
+    if (e.code() == eval::EvalErrorCode::kBadParameter) return 2;  // a flag, not the data
   } catch (const io::IoError& e) {
     std::cerr << "ealio_eval: " << io::ToString(e.code()) << ": " << e.what() << "\n";
-  } catch (const UsageError& e) {
+  } catch (const UsageError& e) {  // the rule of every tool: a usage error is 2
     std::cerr << "ealio_eval: " << e.what() << " (see --help)\n";
+    return 2;
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << "ealio_eval: " << e.what() << "\n";
   }

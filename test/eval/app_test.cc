@@ -59,7 +59,8 @@ TEST_F(EvalApp, WritesResultsForTheFixedPair) {
             "sequence,mode,rmse,mean,max\nseq,full,0.630872411824,0.42,1.3\n");
 }
 
-TEST_F(EvalApp, BadInputGivesOneMessageAndExitCodeOne) {
+// Bad input exits 1, a bad or missing flag 2 (the rule of every tool, README "Exit codes").
+TEST_F(EvalApp, BadInputGivesOneMessageAndItsExitCode) {
   const fs::path log = dir_ / "log.txt";
   EXPECT_EQ(RunApp("--est " + (dir_ / "missing.tum").string() + " --ref " + kData + "ref.tum", log),
             1);
@@ -69,8 +70,8 @@ TEST_F(EvalApp, BadInputGivesOneMessageAndExitCodeOne) {
   EXPECT_NE(ReadAll(log).find("bad.tum:2"), std::string::npos) << ReadAll(log);
   EXPECT_EQ(RunApp("--est " + kData + "est.tum --ref " + kData + "ref.tum --t_offset 50", log), 1);
   EXPECT_NE(ReadAll(log).find("no matching timestamps"), std::string::npos) << ReadAll(log);
-  EXPECT_EQ(RunApp("--est " + kData + "est.tum --ref " + kData + "ref.tum --align affine", log), 1);
-  EXPECT_EQ(RunApp("--est " + kData + "est.tum", log), 1);
+  EXPECT_EQ(RunApp("--est " + kData + "est.tum --ref " + kData + "ref.tum --align affine", log), 2);
+  EXPECT_EQ(RunApp("--est " + kData + "est.tum", log), 2);
   // An empty file or a directory is named, not "the estimate".
   std::ofstream(dir_ / "empty.tum").close();
   EXPECT_EQ(RunApp("--est " + (dir_ / "empty.tum").string() + " --ref " + kData + "ref.tum", log),
@@ -146,7 +147,7 @@ TEST_F(EvalApp, DeadReckonDropsANonFiniteSampleAndSaysSo) {
       << ReadAll(dir_ / "log.txt");
 }
 
-TEST_F(EvalApp, DeadReckonBadInputGivesOneMessageAndExitCodeOne) {
+TEST_F(EvalApp, DeadReckonBadInputGivesOneMessageAndItsExitCode) {
   if (!fs::exists(kDeadReckon)) GTEST_SKIP() << kDeadReckon << " is not built";
   const fs::path log = dir_ / "log.txt";
   const std::string out = " --out " + (dir_ / "dr.tum").string();
@@ -155,12 +156,12 @@ TEST_F(EvalApp, DeadReckonBadInputGivesOneMessageAndExitCodeOne) {
             1);
   EXPECT_NE(ReadAll(log).find("missing.bag"), std::string::npos) << ReadAll(log);
   EXPECT_EQ(RunApp("--bag x.bag --ref " + kData + "ref.tum --axis \"1 0\"" + out, log, kDeadReckon),
-            1);
+            2);
   EXPECT_NE(ReadAll(log).find("--axis"), std::string::npos) << ReadAll(log);
   EXPECT_EQ(RunApp("--bag x.bag --ref " + kData + "ref.tum --acc_unit km" + out, log, kDeadReckon),
-            1);
+            2);
   EXPECT_NE(ReadAll(log).find("--acc_unit"), std::string::npos) << ReadAll(log);
-  EXPECT_EQ(RunApp("--ref " + kData + "ref.tum" + out, log, kDeadReckon), 1);
+  EXPECT_EQ(RunApp("--ref " + kData + "ref.tum" + out, log, kDeadReckon), 2);
   EXPECT_FALSE(fs::exists(dir_ / "dr.tum"));
 }
 
