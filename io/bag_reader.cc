@@ -173,6 +173,11 @@ struct BagReader::Impl {
     ss.precision(15);
     ss << Where(msg->topic, msg->stamp) << ": stamp " << stamp << " is " << gate.last_jump()
        << " s off the topic's clock (judged against the bag's record times of its neighbours)";
+    if (verdict == StampGate::Verdict::kClockBroken) {
+      throw IoError(IoErrorCode::kCorrupt,
+                    ss.str() + ", and the messages after it agree: the clock jumped by more " +
+                        "than an hour without the recording pausing, which cannot be bridged");
+    }
     if (verdict == StampGate::Verdict::kClockJumped) {
       Warn(ss.str() + "; the messages after it agree, so the clock jumped: followed from here");
       return true;

@@ -56,6 +56,7 @@ StampGate::Verdict StampGate::Judge(const std::string& topic, double stamp, doub
   }
   clock.new_offset = offset;
   if (clock.agreeing < confirmations_) return Verdict::kDrop;
+  if (std::abs(offset - clock.offset) > max_followed_jump_) return Verdict::kClockBroken;
   clock.offset = offset;
   clock.new_offset.reset();
   clock.agreeing = 0;

@@ -26,13 +26,19 @@ std::uint64_t DropPointTimeOutliers(LidarScan* scan);
 // offset leaves the topic's by more than `tolerance` is an outlier and dropped (2 s: above
 // the jitter of a recorder's queue, below a gap the odometry would restart across); when
 // `confirmations` messages in a row agree on a new offset, the topic's clock really jumped
-// and the new offset is followed from the next message on.
+// and the new offset is followed from the next message on; unless the jump is over
+// `max_followed_jump` (a day's jump of a clock that lost its sync), which no estimator can
+// bridge: extrapolating the motion across it would put the trajectory kilometres away.
 class StampGate {
  public:
-  explicit StampGate(double tolerance = 2.0, int confirmations = 5)
-      : tolerance_(tolerance), confirmations_(confirmations) {}
+  explicit StampGate(double tolerance = 2.0, int confirmations = 5,
+                     double max_followed_jump = 3600.0)
+      : tolerance_(tolerance),
+        confirmations_(confirmations),
+        max_followed_jump_(max_followed_jump) {}
 
-  enum class Verdict { kAccept, kDrop, kClockJumped };
+  // kClockBroken: the confirmed jump is too large to follow.
+  enum class Verdict { kAccept, kDrop, kClockJumped, kClockBroken };
   // `stamp` is the message's own time (header stamp, scan end), `record` the bag's.
   Verdict Judge(const std::string& topic, double stamp, double record);
   // The offset jump of the last kDrop or kClockJumped verdict, seconds.
@@ -46,6 +52,7 @@ class StampGate {
   };
   double tolerance_;
   int confirmations_;
+  double max_followed_jump_;
   std::map<std::string, TopicClock> clocks_;
   double last_jump_ = 0.0;
 };

@@ -69,6 +69,17 @@ TEST(StampCheck, GateDropsAnOutlierAloneAndFollowsARealJump) {
   EXPECT_EQ(gate.Judge("/a", t + 10.0, t), V::kAccept);
 }
 
+// A clock that jumps by a day and stays there (its sync lost) is not followed: bridging a
+// day would extrapolate the motion over it. The verdict says so once the jump is confirmed.
+TEST(StampCheck, GateRefusesToFollowAJumpOfADay) {
+  StampGate gate;
+  using V = StampGate::Verdict;
+  double t = kT0;
+  for (int i = 0; i < 10; ++i, t += 0.1) EXPECT_EQ(gate.Judge("/a", t, t), V::kAccept);
+  for (int i = 0; i < 4; ++i, t += 0.1) EXPECT_EQ(gate.Judge("/a", t + 86400.0, t), V::kDrop);
+  EXPECT_EQ(gate.Judge("/a", t + 86400.0, t), V::kClockBroken);
+}
+
 // In a bag: one scan stamped 1000 s ahead and one IMU sample 500 s ahead, each recorded at
 // its true time; both are dropped with a warning naming topic and stamp, nothing else is.
 TEST(StampCheck, ReaderDropsOneOutlierStampPerTopicAndNothingElse) {
@@ -115,6 +126,30 @@ TEST(StampCheck, ReaderDropsOneOutlierStampPerTopicAndNothingElse) {
       << reader.warnings()[0];
   EXPECT_NE(reader.warnings()[1].find("topic /livox/imu at t=1600000000.75"), std::string::npos)
       << reader.warnings()[1];
+}
+
+// In a bag, a day's jump of the IMU's stamps stops the reader with an error that says so,
+// after every message before it (ealio_run exits 1 instead of a trajectory 60 km away).
+TEST(StampCheck, ReaderStopsAtAClockJumpOfADay) {
+  const std::string path = TempPath("day.bag");
+  {
+    BagWriter w(path);
+    for (int i = 0; i < 400; ++i) {
+      ImuSample s = MakeImu(kT0 + 0.005 * i, i);
+      if (i >= 200) {
+        w.RecordNextAt(s.time);
+        s.time += 86400.0;
+      }
+      w.WriteImu("/livox/imu", s, "imu");
+    }
+  }
+  BagReaderParams params;
+  params.lidar_topic.clear();
+  const testing::Outcome o = testing::ReadAll(path, params);
+  EXPECT_TRUE(o.threw);
+  EXPECT_EQ(o.code, IoErrorCode::kCorrupt);
+  EXPECT_NE(o.what.find("more than an hour"), std::string::npos) << o.what;
+  EXPECT_EQ(o.messages, 200);
 }
 
 }  // namespace
