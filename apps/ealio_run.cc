@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -211,9 +212,36 @@ class LidarUseWatch {
   int run_ = 0;
 };
 
+// The odometry restarts across an IMU gap at constant velocity, which is sound for seconds;
+// across a longer one (a paused or concatenated recording) the positions after it are an
+// extrapolation: warned, and the run is degraded.
+class ImuGapWatch {
+ public:
+  static constexpr double kMaxTrustedGap = 60.0;  // s
+
+  void Add(const ealio::ImuSample& s, ealio::lio::RunWriter* writer) {
+    if (!std::isfinite(s.time)) return;
+    if (last_ && s.time - *last_ > kMaxTrustedGap) {
+      std::ostringstream ss;
+      ss.precision(15);
+      ss << "t=" << s.time << ": IMU gap of " << s.time - *last_ << " s (over " << kMaxTrustedGap
+         << " s): the restart after it extrapolates the velocity across it; the positions "
+         << "after it are not trustworthy";
+      note_ = ss.str();
+      Warn(note_, writer);
+    }
+    if (!last_ || s.time > *last_) last_ = s.time;
+  }
+  const std::string& note() const { return note_; }  // empty if no such gap
+
+ private:
+  std::optional<double> last_;
+  std::string note_;
+};
+
 // Streams the bag through the odometry; returns "interrupted" or "completed".
 std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWriter* bag_out,
-                ealio::lio::Odometry* odometry, InitWitness* witness) {
+                ealio::lio::Odometry* odometry, InitWitness* witness, ImuGapWatch* gaps) {
   ealio::io::BagReader reader(FLAGS_bag, a.config.input);
   const auto wall0 = std::chrono::steady_clock::now();
   double first_stamp = -1.0;
@@ -240,6 +268,7 @@ std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWrit
     if (first_stamp < 0.0) first_stamp = msg.stamp;
     if (msg.kind == ealio::io::BagMessageKind::kImu) {
       if (!odometry->initialized()) witness->Add(msg.imu);
+      gaps->Add(msg.imu, writer);
       odometry->AddImu(msg.imu);
     } else if (msg.kind == ealio::io::BagMessageKind::kLidar) {
       odometry->AddScan(msg.scan);
@@ -255,7 +284,7 @@ std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWrit
 // (the LiDAR constrained too few scans), with the reason as a note.
 std::string JudgeCompletedRun(const ealio::lio::RunWriter& writer,
                               const ealio::lio::Odometry& odometry, const InitWitness& witness,
-                              std::vector<std::string>* notes) {
+                              const ImuGapWatch& gaps, std::vector<std::string>* notes) {
   const int scans = writer.scans(), used = scans - writer.imu_only_scans();
   if (scans == 0) {
     notes->push_back("no scan estimated: " +
@@ -271,6 +300,10 @@ std::string JudgeCompletedRun(const ealio::lio::RunWriter& writer,
        << FLAGS_min_lidar_share * 100 << " % (--min_lidar_share): the trajectory is mostly "
        << "IMU prediction";
     notes->push_back(ss.str());
+    return "degraded";
+  }
+  if (!gaps.note().empty()) {
+    notes->push_back(gaps.note());
     return "degraded";
   }
   return "completed";
@@ -300,6 +333,7 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<ealio::lio::RunWriter> writer;
   InitWitness witness(args.config.odometry.init);
+  ImuGapWatch gaps;
   int code = 0;
   std::string status;
   std::vector<std::string> notes;
@@ -313,12 +347,12 @@ int main(int argc, char** argv) {
       bag_out = std::make_unique<ealio::io::BagWriter>(
           FLAGS_out + "/odometry.bag", ealio::io::BagCompression::kNone, kOdometryChunkBytes);
     }
-    status = Run(args, writer.get(), bag_out.get(), odometry.get(), &witness);
+    status = Run(args, writer.get(), bag_out.get(), odometry.get(), &witness, &gaps);
     if (status == "interrupted") {
       code = 128 + g_signal;
       notes.push_back(std::string("stopped by ") + SignalName(g_signal));
     } else {
-      status = JudgeCompletedRun(*writer, *odometry, witness, &notes);
+      status = JudgeCompletedRun(*writer, *odometry, witness, gaps, &notes);
       if (status != "completed") code = kExitDegraded;
     }
   } catch (const ealio::lio::RunFolderBusy& e) {  // nothing of the other run is touched

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "../lio/sim_fixture.h"
+#include "io/bag_reader.h"
 #include "io/bag_writer.h"
 #include "io/trajectory.h"
 #include "test/common/run_command.h"
@@ -197,6 +198,41 @@ TEST(EalioRun, ReaderWarningsArePrintedAndCounted) {
             std::string::npos)
       << r.output;
   EXPECT_EQ(ReadText(out + "/run/summary.json").find("\"warnings\": 0,"), std::string::npos);
+  fs::remove_all(out);
+}
+
+// A recording paused for 100 s (every stamp after 4.5 s moved on, record times too): the
+// restart extrapolates across it, so the run says so and is degraded, not "completed".
+TEST(EalioRun, AnImuGapOfMinutesDegradesTheRun) {
+  const std::string out = TempDir("pause");
+  fs::create_directories(out);
+  const lio::Config config = lio::LoadConfig(Config());
+  {
+    io::BagReader reader(lio::testing::ShortDemoSequence().output.bag, config.input);
+    io::BagWriter bag(out + "/paused.bag");
+    io::BagMessage msg;
+    double t0 = -1.0;
+    while (reader.Next(&msg)) {
+      if (t0 < 0.0) t0 = msg.stamp;
+      const double shift = msg.stamp - t0 > 4.5 ? 100.0 : 0.0;
+      if (msg.kind == io::BagMessageKind::kImu) {
+        msg.imu.time += shift;
+        bag.WriteImu("/livox/imu", msg.imu, "imu", 1.0 / 9.80665);
+      } else if (msg.kind == io::BagMessageKind::kLidar) {
+        msg.scan.time_begin += shift;
+        msg.scan.time_end += shift;
+        for (LidarPoint& p : msg.scan.points) p.time += shift;
+        bag.WriteLivox("/livox/lidar", msg.scan, "livox");
+      }
+    }
+  }
+  const CommandResult r = RunApp("--bag " + out + "/paused.bag --config " + Config() + " --out " +
+                                 out + "/run --progress=false");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("not trustworthy"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("the LiDAR constrained"), std::string::npos) << r.output;
+  EXPECT_NE(ReadText(out + "/run/summary.json").find("\"status\": \"degraded\""),
+            std::string::npos);
   fs::remove_all(out);
 }
 
