@@ -22,6 +22,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gflags/gflags.h>
@@ -239,6 +240,22 @@ class ImuGapWatch {
   std::string note_;
 };
 
+// What the reader dropped before the odometry saw it, in one line at the end: points and
+// messages lost without it would be invisible.
+void WarnReaderTotals(const ealio::io::BagStats& stats, ealio::lio::RunWriter* writer) {
+  std::ostringstream ss;
+  const std::pair<std::uint64_t, const char*> totals[] = {
+      {stats.points_dropped_nonfinite, "non-finite points"},
+      {stats.points_dropped_time, "points timed off their scan"},
+      {stats.stamps_dropped, "messages with an outlier stamp"},
+      {stats.messages_skipped, "undecodable messages"},
+      {stats.damage_skipped, "damaged records or chunks"}};
+  for (const auto& [count, what] : totals) {
+    if (count > 0) ss << (ss.tellp() > 0 ? ", " : "") << count << " " << what;
+  }
+  if (ss.tellp() > 0) Warn("the bag reader dropped " + ss.str(), writer);
+}
+
 // Streams the bag through the odometry; returns "interrupted" or "completed".
 std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWriter* bag_out,
                 ealio::lio::Odometry* odometry, InitWitness* witness, ImuGapWatch* gaps) {
@@ -277,6 +294,7 @@ std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWrit
   }
   reader_news();
   if (FLAGS_progress) std::fprintf(stderr, "\n");
+  WarnReaderTotals(reader.stats(), writer);
   return g_signal != 0 ? "interrupted" : "completed";
 }
 

@@ -163,8 +163,8 @@ void SetKey(std::string* yaml, const std::string& key, const std::string& value)
   yaml->replace(at, yaml->find('\n', at) - at, key + ": " + value);
 }
 
-// What the bag reader finds (here: a PointCloud2 without per-point time) is printed and
-// counted in summary.json, not kept to itself.
+// What the bag reader finds (here: a PointCloud2 without per-point time, and a NaN point in
+// each scan) is printed and counted in summary.json, not kept to itself.
 TEST(EalioRun, ReaderWarningsArePrintedAndCounted) {
   const std::string out = TempDir("reader");
   fs::create_directories(out);
@@ -181,6 +181,7 @@ TEST(EalioRun, ReaderWarningsArePrintedAndCounted) {
       for (int i = 0; i < 400; ++i) {
         LidarPoint p;
         p.p_lidar = Eigen::Vector3f(5.0f + 0.01f * i, std::sin(0.1f * i), 1.0f);
+        if (i == 7) p.p_lidar.x() = std::nanf("");  // dropped by the reader, and counted
         p.time = s.time;
         scan.points.push_back(p);
       }
@@ -195,6 +196,9 @@ TEST(EalioRun, ReaderWarningsArePrintedAndCounted) {
   const CommandResult r = RunApp("--bag " + out + "/cloud.bag --config " + out +
                                  "/cloud.yaml --out " + out + "/run --progress=false");
   EXPECT_NE(r.output.find("warning: topic /points: PointCloud2 without per-point time"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("warning: the bag reader dropped 30 non-finite points"),
             std::string::npos)
       << r.output;
   EXPECT_EQ(ReadText(out + "/run/summary.json").find("\"warnings\": 0,"), std::string::npos);
