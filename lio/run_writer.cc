@@ -47,21 +47,6 @@ std::string Fixed(double v, int digits = 3) {
   return ss.str();
 }
 
-// Takes the folder's lock, or throws RunFolderBusy. flock() is released by the kernel when
-// the process ends, so a killed run never leaves the folder locked.
-int LockFolder(const std::string& dir) {
-  std::filesystem::create_directories(dir);
-  const std::string path = dir + "/.ealio_run.lock";
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) throw io::IoError(io::IoErrorCode::kWriteFailed, path + ": cannot be created");
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd);
-    throw RunFolderBusy(dir +
-                        ": another ealio_run is writing into this folder; choose another --out");
-  }
-  return fd;
-}
-
 // A folder that held another run's results keeps none of them: a summary, a map or an
 // evaluation beside this run's trajectory would describe a run that is not this one.
 void RemoveStaleOutputs(const std::string& dir) {
@@ -111,10 +96,26 @@ const std::vector<std::string>& RunWriter::RunOutputs() {
   return names;
 }
 
+// Takes the folder's lock, or throws RunFolderBusy. flock() is released by the kernel when
+// the process ends, so a killed run never leaves the folder locked.
+RunWriter::FolderLock::FolderLock(const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/.ealio_run.lock";
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw io::IoError(io::IoErrorCode::kWriteFailed, path + ": cannot be created");
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    throw RunFolderBusy(dir +
+                        ": another ealio_run is writing into this folder; choose another --out");
+  }
+}
+
+RunWriter::FolderLock::~FolderLock() { ::close(fd_); }
+
 RunWriter::RunWriter(const std::string& dir, const RunInfo& info,
                      const Eigen::Isometry3d& T_imu_out)
     : dir_(dir),
-      lock_fd_(LockFolder(dir)),
+      lock_(dir),
       info_(info),
       T_imu_out_(T_imu_out),
       trajectory_((RemoveStaleOutputs(dir), dir + "/trajectory.tum")) {
@@ -124,10 +125,6 @@ RunWriter::RunWriter(const std::string& dir, const RunInfo& info,
   }
   scans_ << CsvHeader() << '\n' << std::flush;
   WriteSummary("running");
-}
-
-RunWriter::~RunWriter() {
-  if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
 std::string RunWriter::CsvHeader() {

@@ -39,7 +39,6 @@ class RunWriter {
   // frame's pose (T_world_out = T_world_imu * T_imu_out). Throws io::IoError if files cannot
   // be created.
   RunWriter(const std::string& dir, const RunInfo& info, const Eigen::Isometry3d& T_imu_out);
-  ~RunWriter();
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
 
@@ -66,8 +65,21 @@ class RunWriter {
   static std::string CsvRow(const Estimate& e);
 
  private:
+  // The folder's lock file held open (flock is released with it), first of the members so
+  // that a later one failing in the constructor still releases it.
+  class FolderLock {
+   public:
+    explicit FolderLock(const std::string& dir);
+    ~FolderLock();
+    FolderLock(const FolderLock&) = delete;
+    FolderLock& operator=(const FolderLock&) = delete;
+
+   private:
+    int fd_ = -1;
+  };
+
   std::string dir_;
-  int lock_fd_ = -1;
+  FolderLock lock_;
   RunInfo info_;
   Eigen::Isometry3d T_imu_out_;
   io::TumWriter trajectory_;
