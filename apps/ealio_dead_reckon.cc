@@ -8,7 +8,9 @@
 //                     --bias_acc "bx by bz" [--bias_acc_end "..."] [--axis "1 0 0"]
 //                     --out dead_reckoning.tum   (one line)
 //
-// Exits 1 with one message naming the cause on bad input.
+// Exits 1 with one message naming the cause on bad input, 2 on a usage error.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -63,14 +65,32 @@ eval::DeadReckoningParams ParamsFromFlags() {
   return params;
 }
 
+// A non-finite sample would turn every pose after it into NaN: it is dropped, and said so.
+std::vector<ealio::ImuSample> FiniteSamples(std::vector<ealio::ImuSample> samples) {
+  const auto bad = [](const ealio::ImuSample& s) {
+    return !(std::isfinite(s.time) && s.acc.allFinite() && s.gyro.allFinite());
+  };
+  const auto kept_end = std::remove_if(samples.begin(), samples.end(), bad);
+  const auto dropped = samples.end() - kept_end;
+  if (dropped > 0) {
+    std::cerr << "ealio_dead_reckon: warning: " << dropped << " non-finite IMU samples of "
+              << FLAGS_imu_topic << " in " << FLAGS_bag << " dropped\n";
+  }
+  samples.erase(kept_end, samples.end());
+  return samples;
+}
+
 int Run() {
   if (FLAGS_bag.empty() || FLAGS_ref.empty() || FLAGS_out.empty()) {
     throw UsageError("--bag, --ref and --out are required");
   }
   const eval::DeadReckoningParams params = ParamsFromFlags();
   const std::vector<StampedPose> reference = io::ReadTum(FLAGS_ref);
+  if (reference.empty()) {
+    throw io::IoError(io::IoErrorCode::kBadFormat, FLAGS_ref + ": the reference has no poses");
+  }
   const std::vector<StampedPose> track = eval::DeadReckon(
-      io::ReadImuStream(FLAGS_bag, FLAGS_imu_topic, AccScale()), reference, params);
+      FiniteSamples(io::ReadImuStream(FLAGS_bag, FLAGS_imu_topic, AccScale())), reference, params);
   io::WriteTum(FLAGS_out, track);
   std::cout << "wrote " << track.size() << " poses to " << FLAGS_out << "\n";
   return 0;
@@ -88,10 +108,12 @@ int main(int argc, char** argv) {
     return Run();
   } catch (const eval::EvalError& e) {
     std::cerr << "ealio_dead_reckon: " << eval::ToString(e.code()) << ": " << e.what() << "\n";
+    if (e.code() == eval::EvalErrorCode::kBadParameter) return 2;  // a flag, not the data
   } catch (const io::IoError& e) {
     std::cerr << "ealio_dead_reckon: " << io::ToString(e.code()) << ": " << e.what() << "\n";
-  } catch (const UsageError& e) {
+  } catch (const UsageError& e) {  // the rule of every tool: a usage error is 2
     std::cerr << "ealio_dead_reckon: " << e.what() << " (see --help)\n";
+    return 2;
   }
   return 1;
 }

@@ -1,6 +1,7 @@
 # ealio configuration: a Livox Avia with its built-in IMU (livox_ros_driver CustomMsg on
 # /livox/lidar, /livox/imu in g), extrinsic from the Avia's datasheet. No ground truth.
-# Every key is optional; a missing key keeps the default shown. An unknown key is an error.
+# The topics, input.imu_acc_unit and extrinsics.imu_lidar are required; every other key
+# is optional (a missing key keeps the default shown). An unknown key is an error.
 name: avia
 
 input:

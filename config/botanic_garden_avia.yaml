@@ -1,7 +1,8 @@
 # ealio configuration: BotanicGarden's Livox Avia with its built-in BMI088 IMU (/livox/imu,
 # acceleration in g). The ground truth /gt_poses is of the VLP-16 frame; extrinsics from the
 # dataset's calib/extrinsics/calib_chain.yaml (T_bmi088_livox, T_vlp16_livox). Evaluate with
-# origin alignment, as the paper does. Every key is optional; an unknown key is an error.
+# origin alignment, as the paper does. The topics, input.imu_acc_unit and extrinsics.imu_lidar are
+# required, every other key is optional; an unknown key is an error.
 name: botanic_garden_avia
 
 input:

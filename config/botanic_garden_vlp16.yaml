@@ -1,7 +1,8 @@
 # ealio configuration: BotanicGarden's Velodyne VLP-16 (/velodyne_points) with the Xsens
 # MTi-680G (/imu/data, m/s^2, 400 Hz). The ground truth /gt_poses is of the VLP-16 frame.
 # Extrinsics from the dataset's calib/extrinsics/calib_chain.yaml (T_xsens_vlp16).
-# Every key is optional; an unknown key is an error.
+# The topics, input.imu_acc_unit and extrinsics.imu_lidar are
+# required, every other key is optional; an unknown key is an error.
 name: botanic_garden_vlp16
 
 input:

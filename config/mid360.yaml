@@ -1,6 +1,7 @@
 # ealio configuration: a Livox Mid-360 with its built-in IMU (CustomMsg on /livox/lidar,
 # /livox/imu in g). 360 x 59 degree field of view. No ground truth.
-# Every key is optional; a missing key keeps the default shown. An unknown key is an error.
+# The topics, input.imu_acc_unit and extrinsics.imu_lidar are required; every other key
+# is optional (a missing key keeps the default shown). An unknown key is an error.
 name: mid360
 
 input:

@@ -1,6 +1,7 @@
 # ealio configuration: the simulator's Livox Avia with its built-in BMI088 IMU, in
-# BotanicGarden's bag layout. Every key is optional; a missing key keeps the default shown.
-# An unknown key is an error.
+# BotanicGarden's bag layout. The topics, input.imu_acc_unit and extrinsics.imu_lidar are
+# required; every other key is optional (a missing key keeps the default shown). An unknown
+# key is an error.
 name: sim_avia
 
 input:

@@ -1,7 +1,8 @@
 # ealio configuration: a Velodyne VLP-16 (sensor_msgs/PointCloud2 on /velodyne_points with
 # per-point `time`) and an external IMU in m/s^2 on /imu/data. Set extrinsics.imu_lidar to
 # your calibration. No ground truth.
-# Every key is optional; a missing key keeps the default shown. An unknown key is an error.
+# The topics, input.imu_acc_unit and extrinsics.imu_lidar are required; every other key
+# is optional (a missing key keeps the default shown). An unknown key is an error.
 name: velodyne
 
 input:

@@ -3,6 +3,7 @@
 // rosbag_storage does the file format.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -22,7 +23,11 @@ enum class BagCompression { kNone, kBz2, kLz4 };
 class BagWriter {
  public:
   // Creates (truncates) the bag at `path`. Throws IoError(kWriteFailed) if it cannot.
-  explicit BagWriter(const std::string& path, BagCompression compression = BagCompression::kLz4);
+  // `chunk_bytes` > 0 closes a chunk at that size instead of rosbag's 768 kB: a writer that
+  // may be killed loses at most its open chunk, and a reader of the unindexed bag gets every
+  // chunk before it.
+  explicit BagWriter(const std::string& path, BagCompression compression = BagCompression::kLz4,
+                     std::uint32_t chunk_bytes = 0);
   ~BagWriter();  // closes the bag
   BagWriter(const BagWriter&) = delete;
   BagWriter& operator=(const BagWriter&) = delete;
@@ -52,6 +57,10 @@ class BagWriter {
 
   // Any CustomMsg, as given (point_num is not checked), recorded at its stamp.
   void WriteLivoxCloud(const std::string& topic, const LivoxCloud& cloud);
+
+  // Records the next message written at time `t` instead of its own: a stamp that
+  // disagrees with its arrival, as a faulty driver writes it (tests of the reader).
+  void RecordNextAt(double t);
 
   // Writes the index and closes the file; further writes throw. Idempotent.
   void Close();

@@ -10,8 +10,18 @@ namespace {
 
 // Samples per motion-onset test: long enough for a mean, short enough to stop near the onset.
 constexpr double kChunkSeconds = 0.2;
+// A window's mean specific force this many times gravity, or less than 1/this, is a unit error.
+constexpr double kUnitErrorRatio = 3.0;
 
 }  // namespace
+
+void ImuInitializer::ThrowUnitError(const Eigen::Vector3d& acc_mean) const {
+  std::ostringstream why;
+  why << "mean specific force over " << params_.duration << " s of IMU data is " << acc_mean.norm()
+      << " m/s^2, expected " << params_.gravity
+      << ": check the IMU acceleration unit (input.imu_acc_unit: g or m/s2) in the config";
+  throw std::runtime_error(why.str());
+}
 
 ImuInitializer::Stats ImuInitializer::StatsOf(std::vector<ImuSample>::const_iterator begin,
                                               std::vector<ImuSample>::const_iterator end) {
@@ -33,6 +43,11 @@ ImuInitializer::Stats ImuInitializer::StatsOf(std::vector<ImuSample>::const_iter
 
 bool ImuInitializer::SettleFirstWindow(double now) {
   const Stats s = StatsOf(window_.begin(), window_.end());
+  // A unit error shows whether the platform is still or not (no motion keeps the mean
+  // specific force of a whole window at a third or three times gravity), and it also
+  // inflates the spread past max_acc_std: judged first, so it is named, not taken for motion.
+  const double ratio = s.acc_mean.norm() / params_.gravity;
+  if (!(ratio > 1.0 / kUnitErrorRatio && ratio < kUnitErrorRatio)) ThrowUnitError(s.acc_mean);
   const double acc_std = s.acc_std.maxCoeff(), gyro_std = s.gyro_std.maxCoeff();
   if (acc_std > params_.max_acc_std || gyro_std > params_.max_gyro_std) {
     std::ostringstream why;
@@ -43,11 +58,7 @@ bool ImuInitializer::SettleFirstWindow(double now) {
     return false;
   }
   if (std::abs(s.acc_mean.norm() - params_.gravity) > params_.gravity_tolerance) {
-    std::ostringstream why;
-    why << "mean specific force at rest is " << s.acc_mean.norm() << " m/s^2, expected "
-        << params_.gravity
-        << ": check the IMU acceleration unit (input.imu_acc_unit: g or m/s2) in the config";
-    throw std::runtime_error(why.str());
+    ThrowUnitError(s.acc_mean);
   }
   return true;
 }

@@ -41,7 +41,8 @@ class ImuInitializer {
   // data, extended while the platform stays still (see max_duration); the state is at the
   // last still sample. While the platform moves before that, the window restarts. Throws
   // std::runtime_error when the mean specific force is far from the configured gravity (e.g.
-  // acceleration in g read as m/s^2).
+  // acceleration in g read as m/s^2): at rest beyond gravity_tolerance, moving or not beyond
+  // a factor of 3.
   std::optional<ImuInitResult> Add(const ImuSample& sample);
 
   // The reason the last window was restarted, empty if none.
@@ -59,6 +60,7 @@ class ImuInitializer {
   // The chunk [chunk_begin_, end) against the still samples before it.
   bool ChunkShowsMotion() const;
   ImuInitResult Finish(size_t still_samples) const;
+  [[noreturn]] void ThrowUnitError(const Eigen::Vector3d& acc_mean) const;
 
   ImuInitParams params_;
   std::vector<ImuSample> window_;

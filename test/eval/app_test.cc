@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -58,7 +59,8 @@ TEST_F(EvalApp, WritesResultsForTheFixedPair) {
             "sequence,mode,rmse,mean,max\nseq,full,0.630872411824,0.42,1.3\n");
 }
 
-TEST_F(EvalApp, BadInputGivesOneMessageAndExitCodeOne) {
+// Bad input exits 1, a bad or missing flag 2 (the rule of every tool, README "Exit codes").
+TEST_F(EvalApp, BadInputGivesOneMessageAndItsExitCode) {
   const fs::path log = dir_ / "log.txt";
   EXPECT_EQ(RunApp("--est " + (dir_ / "missing.tum").string() + " --ref " + kData + "ref.tum", log),
             1);
@@ -68,8 +70,15 @@ TEST_F(EvalApp, BadInputGivesOneMessageAndExitCodeOne) {
   EXPECT_NE(ReadAll(log).find("bad.tum:2"), std::string::npos) << ReadAll(log);
   EXPECT_EQ(RunApp("--est " + kData + "est.tum --ref " + kData + "ref.tum --t_offset 50", log), 1);
   EXPECT_NE(ReadAll(log).find("no matching timestamps"), std::string::npos) << ReadAll(log);
-  EXPECT_EQ(RunApp("--est " + kData + "est.tum --ref " + kData + "ref.tum --align affine", log), 1);
-  EXPECT_EQ(RunApp("--est " + kData + "est.tum", log), 1);
+  EXPECT_EQ(RunApp("--est " + kData + "est.tum --ref " + kData + "ref.tum --align affine", log), 2);
+  EXPECT_EQ(RunApp("--est " + kData + "est.tum", log), 2);
+  // An empty file or a directory is named, not "the estimate".
+  std::ofstream(dir_ / "empty.tum").close();
+  EXPECT_EQ(RunApp("--est " + (dir_ / "empty.tum").string() + " --ref " + kData + "ref.tum", log),
+            1);
+  EXPECT_NE(ReadAll(log).find("empty.tum"), std::string::npos) << ReadAll(log);
+  EXPECT_EQ(RunApp("--est " + dir_.string() + " --ref " + kData + "ref.tum", log), 1);
+  EXPECT_NE(ReadAll(log).find("is a directory"), std::string::npos) << ReadAll(log);
 }
 
 // An IMU standing still for 10 s with a bias, written in g as the Livox IMU writes it, and a
@@ -102,7 +111,43 @@ TEST_F(EvalApp, DeadReckonWritesTheBoundOfAStillImu) {
   EXPECT_EQ(end.y(), 0.0);
 }
 
-TEST_F(EvalApp, DeadReckonBadInputGivesOneMessageAndExitCodeOne) {
+// One NaN sample in the bag costs that sample, with a warning, not every pose after it.
+TEST_F(EvalApp, DeadReckonDropsANonFiniteSampleAndSaysSo) {
+  if (!fs::exists(kDeadReckon)) GTEST_SKIP() << kDeadReckon << " is not built";
+  {
+    ealio::io::BagWriter bag((dir_ / "nan.bag").string());
+    for (int k = 0; k <= 1000; ++k) {
+      ealio::ImuSample s;
+      s.time = 100.0 + 0.01 * k;
+      s.acc = Eigen::Vector3d(0, 0, 9.80665);
+      if (k == 300) s.acc.x() = std::nan("");
+      bag.WriteImu("/livox/imu", s, "livox_frame", 1.0 / 9.80665);
+    }
+  }
+  std::vector<ealio::StampedPose> ref(11);
+  for (int k = 0; k <= 10; ++k) ref[k].time = 100.0 + k;
+  ealio::io::WriteTum((dir_ / "ref.tum").string(), ref);
+  ASSERT_EQ(RunApp("--bag " + (dir_ / "nan.bag").string() + " --ref " +
+                       (dir_ / "ref.tum").string() + " --out " + (dir_ / "dr.tum").string(),
+                   dir_ / "log.txt", kDeadReckon),
+            0)
+      << ReadAll(dir_ / "log.txt");
+  EXPECT_NE(ReadAll(dir_ / "log.txt").find("1 non-finite IMU samples"), std::string::npos)
+      << ReadAll(dir_ / "log.txt");
+  for (const ealio::StampedPose& p : ealio::io::ReadTum((dir_ / "dr.tum").string())) {
+    EXPECT_TRUE(p.p.allFinite()) << p.time;
+  }
+  // An empty reference is named.
+  std::ofstream(dir_ / "empty.tum").close();
+  EXPECT_EQ(RunApp("--bag " + (dir_ / "nan.bag").string() + " --ref " +
+                       (dir_ / "empty.tum").string() + " --out " + (dir_ / "dr.tum").string(),
+                   dir_ / "log.txt", kDeadReckon),
+            1);
+  EXPECT_NE(ReadAll(dir_ / "log.txt").find("empty.tum"), std::string::npos)
+      << ReadAll(dir_ / "log.txt");
+}
+
+TEST_F(EvalApp, DeadReckonBadInputGivesOneMessageAndItsExitCode) {
   if (!fs::exists(kDeadReckon)) GTEST_SKIP() << kDeadReckon << " is not built";
   const fs::path log = dir_ / "log.txt";
   const std::string out = " --out " + (dir_ / "dr.tum").string();
@@ -111,12 +156,12 @@ TEST_F(EvalApp, DeadReckonBadInputGivesOneMessageAndExitCodeOne) {
             1);
   EXPECT_NE(ReadAll(log).find("missing.bag"), std::string::npos) << ReadAll(log);
   EXPECT_EQ(RunApp("--bag x.bag --ref " + kData + "ref.tum --axis \"1 0\"" + out, log, kDeadReckon),
-            1);
+            2);
   EXPECT_NE(ReadAll(log).find("--axis"), std::string::npos) << ReadAll(log);
   EXPECT_EQ(RunApp("--bag x.bag --ref " + kData + "ref.tum --acc_unit km" + out, log, kDeadReckon),
-            1);
+            2);
   EXPECT_NE(ReadAll(log).find("--acc_unit"), std::string::npos) << ReadAll(log);
-  EXPECT_EQ(RunApp("--ref " + kData + "ref.tum" + out, log, kDeadReckon), 1);
+  EXPECT_EQ(RunApp("--ref " + kData + "ref.tum" + out, log, kDeadReckon), 2);
   EXPECT_FALSE(fs::exists(dir_ / "dr.tum"));
 }
 
