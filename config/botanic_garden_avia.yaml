@@ -44,8 +44,9 @@ init:                            # static initialisation
   gravity_tolerance: 0.5         # m/s^2; a larger mismatch is a unit error
   max_duration: 1.0              # s; the average may go on while the platform stays still (at
                                  # most duration: a fixed window; see docs/results.md)
-  onset_sigma: 6.0               # motion onset: a 0.2 s chunk whose mean leaves the still average by
-                                 # this many standard errors, or whose noise grows this many times
+  onset_sigma: 6.0               # motion onset: a 0.2 s chunk whose mean leaves the still
+                                 # average by this many standard errors, or whose noise grows
+                                 # this many times
 
 preprocess:
   min_range: 1.0                 # m; the blind zone
@@ -136,9 +137,10 @@ map_update:                      # the degeneracy-guided voxel update (mode full
   protect_confidence: 0.80
   protect_margin: 0.10
   max_consecutive_gated: 10      # then one scan is inserted anyway (0: never)
-  policy: paper                  # paper (s_deg < tau_global gates the scan) | uncertainty (gates where
-                                 # the pose's standard deviation, translation or rotation times
-                                 # the lever, exceeds uncertainty_fraction of map.voxel_size) |
+  policy: paper                  # paper (s_deg < tau_global gates the scan) | uncertainty
+                                 # (gates where the pose's standard deviation, translation or
+                                 # rotation times the lever, exceeds uncertainty_fraction of
+                                 # map.voxel_size) |
                                  # direction_aware (every scan enters; while it is weak along a
                                  # translation direction only points on surfaces parallel to it)
   uncertainty_fraction: 0.1      # uncertainty: of map.voxel_size
