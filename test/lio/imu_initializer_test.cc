@@ -118,20 +118,22 @@ TEST(ImuInitializer, AStillStreamEndsAtMaxDuration) {
   for (; k < 200 * 10 && !r; ++k) r = exact.Add({k / 200.0, {0, 0, kG}, {0, 0, 0}});
   ASSERT_TRUE(r.has_value());
   EXPECT_NEAR(k / 200.0, 4.0, 0.25);
-  // Metres per second squared read as g, while moving: the spread alone would say "moving"
-  // forever; the mean at nine times gravity names the unit instead.
-  TEST(ImuInitializer, MetresPerSecondSquaredReadAsGIsAnErrorEvenWhileMoving) {
-    ImuInitializer init(ImuInitParams{});
-    try {
-      for (int k = 0; k < 400; ++k) {
-        const Eigen::Vector3d acc(std::sin(k * 0.3) * 2.0, 0, kG);
-        init.Add({k / 200.0, acc * kG, Eigen::Vector3d::Zero()});
-      }
-      FAIL() << "expected an error; last rejection: " << init.last_rejection();
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("input.imu_acc_unit"), std::string::npos) << e.what();
+}
+
+// Metres per second squared read as g, while moving: the spread alone would say "moving"
+// forever; the mean at nine times gravity names the unit instead.
+TEST(ImuInitializer, MetresPerSecondSquaredReadAsGIsAnErrorEvenWhileMoving) {
+  ImuInitializer init(ImuInitParams{});
+  try {
+    for (int k = 0; k < 400; ++k) {
+      const Eigen::Vector3d acc(std::sin(k * 0.3) * 2.0, 0, kG);
+      init.Add({k / 200.0, acc * kG, Eigen::Vector3d::Zero()});
     }
+    FAIL() << "expected an error; last rejection: " << init.last_rejection();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("input.imu_acc_unit"), std::string::npos) << e.what();
   }
+}
 
 }  // namespace
 }  // namespace ealio::lio
