@@ -9,6 +9,16 @@
 namespace ealio::sim {
 namespace {
 
+void CheckMaterial(const Material& m, const char* what) {
+  if (!(m.reflectivity > 0.0 && m.reflectivity <= 1.0) ||
+      !(m.return_prob >= 0.0 && m.return_prob <= 1.0)) {
+    throw SimError(std::string(what) +
+                   ": reflectivity must be in (0, 1] and return_prob in [0, 1]");
+  }
+}
+
+}  // namespace
+
 Aabb BoundsOf(const Primitive& p) {
   Aabb box;
   switch (p.type) {
@@ -36,16 +46,6 @@ Aabb BoundsOf(const Primitive& p) {
   }
   return box;
 }
-
-void CheckMaterial(const Material& m, const char* what) {
-  if (!(m.reflectivity > 0.0 && m.reflectivity <= 1.0) ||
-      !(m.return_prob >= 0.0 && m.return_prob <= 1.0)) {
-    throw SimError(std::string(what) +
-                   ": reflectivity must be in (0, 1] and return_prob in [0, 1]");
-  }
-}
-
-}  // namespace
 
 void Scene::SetGround(HeightField ground, const Material& material) {
   CheckMaterial(material, "ground");

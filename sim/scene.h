@@ -44,6 +44,10 @@ struct RayHit {
   std::int64_t primitive = -1;  // index into primitives(), -1 for the ground
 };
 
+// The axis-aligned bounds of a primitive, as the scene's hierarchy holds it (also the culling
+// box of sim/surface_distance.h, so that nothing of a surface lies outside it).
+Aabb BoundsOf(const Primitive& p);
+
 class Scene {
  public:
   Scene() = default;

@@ -14,32 +14,6 @@ using Eigen::Vector3d;
 constexpr double kMaxGridCells = 8e6;  // the grid's cell size doubles until it fits
 constexpr int kLargeCells = 4096;      // a primitive over more cells is checked for every query
 
-// The same bounds as the scene's BVH uses (scene.cc), so that nothing of a surface lies outside.
-Aabb BoundsOf(const Primitive& p) {
-  Aabb box;
-  switch (p.type) {
-    case PrimitiveType::kBox: {
-      const double hx = std::abs(p.cos_yaw) * p.b.x() + std::abs(p.sin_yaw) * p.b.y();
-      const double hy = std::abs(p.sin_yaw) * p.b.x() + std::abs(p.cos_yaw) * p.b.y();
-      box.min = p.a - Vector3d(hx, hy, p.b.z());
-      box.max = p.a + Vector3d(hx, hy, p.b.z());
-      break;
-    }
-    case PrimitiveType::kCylinder: {
-      const Vector3d e = p.radius * (Vector3d::Ones() - p.b.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
-      const Vector3d top = p.a + p.length * p.b;
-      box.min = p.a.cwiseMin(top) - e;
-      box.max = p.a.cwiseMax(top) + e;
-      break;
-    }
-    case PrimitiveType::kSphere:
-      box.min = p.a - Vector3d::Constant(p.radius);
-      box.max = p.a + Vector3d::Constant(p.radius);
-      break;
-  }
-  return box;
-}
-
 // The corner heights of ground cell (i, j), recovered from HeightAt at interior samples of its
 // two triangles (split along the diagonal (i, j)-(i+1, j+1)). Each triangle is a plane, so
 // three samples of the first give h00, h10, h11 and one of the second gives h01. False for a
