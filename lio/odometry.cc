@@ -1,5 +1,6 @@
 #include "lio/odometry.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -195,10 +196,13 @@ void Odometry::RestartAfterImuGap(const LidarScan& scan) {
 
 NavState Odometry::AcrossGap(const NavState& before, double t_after) const {
   // Integrating the interpolation of the gap's two samples would double-count whatever
-  // acceleration they caught; a platform keeps its heading and speed better than that.
+  // acceleration they caught; a platform keeps its heading and speed better than that, for a
+  // while: past kMaxExtrapolation its path is unknown, and carrying the velocity on across a
+  // paused recording (minutes, a day) would move the trajectory by kilometres.
+  constexpr double kMaxExtrapolation = 10.0;  // s
   NavState s = before;
   s.time = t_after;
-  s.p_world_imu += before.v_world * (t_after - before.time);
+  s.p_world_imu += before.v_world * std::min(t_after - before.time, kMaxExtrapolation);
   return s;
 }
 

@@ -115,7 +115,8 @@ class Odometry {
                           std::vector<std::string>* warnings);
   // Before a scan: restarts the window past an IMU gap too long to bridge.
   void RestartAfterImuGap(const LidarScan& scan);
-  // The state after an IMU gap: constant velocity from the last trusted state.
+  // The state after an IMU gap: constant velocity from the last trusted state, for at most
+  // 10 s of the gap.
   NavState AcrossGap(const NavState& before, double t_after) const;
   // After a rejected solve: the state to restart from, from the prediction if it is sane.
   NavState FallbackState(const NavState& predicted, const NavState& previous) const;

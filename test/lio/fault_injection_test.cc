@@ -289,6 +289,36 @@ TEST(FaultInjection, LidarIsUsedAgainAfterALidarLostRestart) {
   EXPECT_GT(used_after, late - 2);
 }
 
+// The recording paused for 10 minutes at 8 s (every stamp after it later by 600 s): the
+// restart carries the velocity across at most 10 s of the pause, not 600 s (at about 1 m/s,
+// a jump of 600 m).
+TEST(FaultInjection, APausedRecordingDoesNotExtrapolateAcrossThePause) {
+  Recording rec = CleanRecording();
+  constexpr double kPause = 600.0;
+  for (ImuSample& s : rec.imu) {
+    if (s.time - T0() >= 8.0) s.time += kPause;
+  }
+  for (ArrivingScan& a : rec.scans) {
+    if (a.arrival - T0() < 8.0) continue;
+    a.arrival += kPause;
+    a.scan.time_end += kPause;
+    a.scan.time_begin += kPause;
+    for (LidarPoint& p : a.scan.points) p.time += kPause;
+  }
+  const Outcome out = Replay(rec, testing::SimConfig());
+  EXPECT_EQ(out.error, "");
+  ASSERT_GE(out.resets, 1);
+  const Estimate* before = nullptr;
+  const Estimate* after = nullptr;
+  for (const Estimate& e : out.estimates) {
+    if (e.time - T0() < 8.0) before = &e;
+    if (!after && e.time - T0() > 8.0 + kPause) after = &e;
+  }
+  ASSERT_TRUE(before && after);
+  const double jump = (after->state.p_world_imu - before->state.p_world_imu).norm();
+  EXPECT_LT(jump, 10.0 * before->state.v_world.norm() + 1.0) << "jump " << jump << " m";
+}
+
 // LiDAR stamps 10 s ahead of the IMU from 8 s on: no scan can be matched, and the odometry
 // stops with a message rather than guessing, keeping the estimates made before.
 TEST(FaultInjection, LidarClockJumpAheadStopsWithAClearError) {
