@@ -247,8 +247,11 @@ BagIndexReader::BagIndexReader(const std::string& path) : path_(path), in_(path,
         throw IoError(IoErrorCode::kCorrupt, where + ": unexpected record op");
     }
   }
-  if (index_pos == 0 || !index_pos_is_a_record || chunk_infos != chunk_count ||
-      chunks_.size() != chunk_count) {
+  // A bag closed with no message (rosbag writes one) has no chunk and its index starts, and
+  // ends, at the end of the file: complete, and empty.
+  const bool empty_bag = chunk_count == 0 && index_pos == file_size_ && chunks_.empty();
+  if (!empty_bag && (index_pos == 0 || !index_pos_is_a_record || chunk_infos != chunk_count ||
+                     chunks_.size() != chunk_count)) {
     throw IoError(IoErrorCode::kCorrupt, "bag '" + path_ + "' has no complete index");
   }
   for (const IndexEntry& e : entries_) {
@@ -361,7 +364,9 @@ bool BagRecordScanner::ReadTopLevelRecord() {
   std::uint32_t data_len = 0;
   if (!ReadRecordHeader(in_, file_size_, path_, &f, &data_len)) {
     if (index_pos_ == 0) missing_index_ = true;
-    if (index_pos_ != 0 && (index_pos_ >= file_size_ || chunk_infos_ < chunk_count_)) {
+    const bool empty_bag = chunk_count_ == 0 && index_pos_ == file_size_;
+    if (index_pos_ != 0 && !empty_bag &&
+        (index_pos_ >= file_size_ || chunk_infos_ < chunk_count_)) {
       throw IoError(IoErrorCode::kTruncated, "bag '" + path_ + "' ends at byte " +
                                                  std::to_string(file_size_) +
                                                  " before the end of its index");

@@ -126,6 +126,17 @@ TEST(BagDamage, AnEmptyBagOrADirectorySayWhatTheyAre) {
   std::filesystem::remove(dir);
 }
 
+// A bag closed without a message (as rosbag and BagWriter write one: a header whose index
+// starts at the end of the file) is complete and empty, not truncated.
+TEST(BagDamage, AValidEmptyBagHoldsNoTopicsAndIsNotTruncated) {
+  const std::string path = TempPath("closed_empty.bag");
+  { BagWriter w(path); }
+  const Outcome empty = ReadAll(path);
+  EXPECT_EQ(empty.code, IoErrorCode::kTopicMissing) << empty.what;
+  EXPECT_NE(empty.what.find("holds no topics at all"), std::string::npos) << empty.what;
+  EXPECT_EQ(empty.what.find("before the end of its index"), std::string::npos) << empty.what;
+}
+
 TEST(BagDamage, TopicMissingListsTheBagsTopics) {
   BagReaderParams params;
   params.gt_topic = "/gt_poses";
