@@ -89,8 +89,13 @@ int Run() {
   if (reference.empty()) {
     throw io::IoError(io::IoErrorCode::kBadFormat, FLAGS_ref + ": the reference has no poses");
   }
-  const std::vector<StampedPose> track = eval::DeadReckon(
-      FiniteSamples(io::ReadImuStream(FLAGS_bag, FLAGS_imu_topic, AccScale())), reference, params);
+  std::vector<std::string> reader_warnings;
+  const std::vector<ealio::ImuSample> imu =
+      io::ReadImuStream(FLAGS_bag, FLAGS_imu_topic, AccScale(), &reader_warnings);
+  for (const std::string& w : reader_warnings) {
+    std::cerr << "ealio_dead_reckon: warning: " << w << "\n";
+  }
+  const std::vector<StampedPose> track = eval::DeadReckon(FiniteSamples(imu), reference, params);
   io::WriteTum(FLAGS_out, track);
   std::cout << "wrote " << track.size() << " poses to " << FLAGS_out << "\n";
   return 0;

@@ -83,9 +83,11 @@ int Run() {
   }
   const eval::EvalParams params = ParamsFromFlags();
   const std::vector<StampedPose> est = ReadTrajectory(FLAGS_est);
-  const std::vector<StampedPose> ref = FLAGS_ref.empty()
-                                           ? io::ReadPoseStream(FLAGS_ref_bag, FLAGS_ref_topic)
-                                           : ReadTrajectory(FLAGS_ref);
+  std::vector<std::string> reader_warnings;
+  const std::vector<StampedPose> ref =
+      FLAGS_ref.empty() ? io::ReadPoseStream(FLAGS_ref_bag, FLAGS_ref_topic, &reader_warnings)
+                        : ReadTrajectory(FLAGS_ref);
+  for (const std::string& w : reader_warnings) std::cerr << "ealio_eval: warning: " << w << "\n";
   if (ref.empty() && !FLAGS_ref_bag.empty()) {
     throw io::IoError(io::IoErrorCode::kBadFormat,
                       "no poses on " + FLAGS_ref_topic + " in " + FLAGS_ref_bag);

@@ -251,33 +251,37 @@ namespace {
 // Every message's `member` of the `kind` the params select, in the reader's order.
 template <typename T>
 std::vector<T> ReadStream(const std::string& path, const BagReaderParams& params,
-                          BagMessageKind kind, T BagMessage::*member) {
+                          BagMessageKind kind, T BagMessage::*member,
+                          std::vector<std::string>* warnings) {
   BagReader reader(path, params);
   std::vector<T> out;
   BagMessage msg;
   while (reader.Next(&msg)) {
     if (msg.kind == kind) out.push_back(msg.*member);
   }
+  if (warnings)
+    warnings->insert(warnings->end(), reader.warnings().begin(), reader.warnings().end());
   return out;
 }
 
 }  // namespace
 
 std::vector<ImuSample> ReadImuStream(const std::string& path, const std::string& topic,
-                                     double acc_scale) {
+                                     double acc_scale, std::vector<std::string>* warnings) {
   BagReaderParams params;
   params.lidar_topic.clear();
   params.imu_topic = topic;
   params.imu_acc_scale = acc_scale;
-  return ReadStream(path, params, BagMessageKind::kImu, &BagMessage::imu);
+  return ReadStream(path, params, BagMessageKind::kImu, &BagMessage::imu, warnings);
 }
 
-std::vector<StampedPose> ReadPoseStream(const std::string& path, const std::string& topic) {
+std::vector<StampedPose> ReadPoseStream(const std::string& path, const std::string& topic,
+                                        std::vector<std::string>* warnings) {
   BagReaderParams params;
   params.lidar_topic.clear();
   params.imu_topic.clear();
   params.gt_topic = topic;
-  return ReadStream(path, params, BagMessageKind::kPose, &BagMessage::pose);
+  return ReadStream(path, params, BagMessageKind::kPose, &BagMessage::pose, warnings);
 }
 
 }  // namespace ealio::io

@@ -85,9 +85,12 @@ class BagReader {
 
 // Every IMU sample of `topic` in `path`, in time order, the accelerometer times acc_scale;
 // and every geometry_msgs/PoseStamped of `topic`. For tools that want one stream whole (the
-// evaluation's reference, the dead-reckoning bound). Throw as BagReader does.
+// evaluation's reference, the dead-reckoning bound). Throw as BagReader does; what the reader
+// warned of (dropped stamps, skipped chunks) is appended to `warnings` when one is given.
 std::vector<ImuSample> ReadImuStream(const std::string& path, const std::string& topic,
-                                     double acc_scale);
-std::vector<StampedPose> ReadPoseStream(const std::string& path, const std::string& topic);
+                                     double acc_scale,
+                                     std::vector<std::string>* warnings = nullptr);
+std::vector<StampedPose> ReadPoseStream(const std::string& path, const std::string& topic,
+                                        std::vector<std::string>* warnings = nullptr);
 
 }  // namespace ealio::io

@@ -101,6 +101,32 @@ TEST_P(BagRoundTrip, WholeStreamsOfOneTopic) {
   ASSERT_EQ(poses.size(), 3u);
   EXPECT_EQ(poses[2].p, Eigen::Vector3d(2, 4, -1));
   EXPECT_THROW(ReadPoseStream(path, "/missing"), IoError);
+  std::vector<std::string> warnings;
+  ReadPoseStream(path, "/gt_poses", &warnings);
+  EXPECT_TRUE(warnings.empty());
+}
+
+// What the reader warns of while it reads one stream whole reaches the caller: one pose
+// stamped 500 s off its record time is dropped, and said so.
+TEST(BagRoundtrip, StreamReadersHandBackTheReadersWarnings) {
+  const std::string path = TempPath("pose_outlier.bag");
+  constexpr double kStart = 1600000000.0;
+  {
+    BagWriter w(path);
+    for (int i = 0; i < 50; ++i) {
+      StampedPose pose;
+      pose.time = kStart + 0.1 * i;
+      if (i == 20) {
+        w.RecordNextAt(pose.time);
+        pose.time += 500.0;
+      }
+      w.WritePose("/gt_poses", pose, "map");
+    }
+  }
+  std::vector<std::string> warnings;
+  EXPECT_EQ(ReadPoseStream(path, "/gt_poses", &warnings).size(), 49u);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("/gt_poses"), std::string::npos) << warnings[0];
   EXPECT_THROW(ReadImuStream(TempPath("absent.bag"), "/livox/imu", 1.0), IoError);
 }
 
