@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "eval/eval_error.h"
+#include "eval/json_text.h"
 #include "io/io_error.h"
 
 namespace ealio::eval {
@@ -43,28 +44,9 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   return out;
 }
 
-std::string Num(double v, int precision = 6) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream os;
-  os << std::setprecision(precision) << v;
-  return os.str();
-}
-
-std::string Stamp(double t) {
-  if (!std::isfinite(t)) return "null";
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(6) << t;
-  return os.str();
-}
-
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += static_cast<unsigned char>(c) < 0x20 ? ' ' : c;
-  }
-  return out + "\"";
-}
+std::string Num(double v, int precision = 6) { return JsonNumber(v, precision); }
+std::string Stamp(double t) { return JsonStamp(t, 6); }
+std::string Quote(const std::string& s) { return JsonQuote(s); }
 
 std::string StatsJson(const MapDistanceStats& s) {
   std::ostringstream os;

@@ -7,42 +7,15 @@
 #include <sstream>
 
 #include "eval/eval_error.h"
+#include "eval/json_text.h"
 
 namespace ealio::eval {
 namespace {
 
-// A JSON number; JSON has no NaN or infinity, so those become null.
-std::string Num(double v, int precision = 12) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream os;
-  os << std::setprecision(precision) << v;
-  return os.str();
-}
-
+std::string Num(double v, int precision = 12) { return JsonNumber(v, precision); }
 // Stamps (Unix seconds ~1.7e9) keep nanoseconds.
-std::string Stamp(double t) {
-  if (!std::isfinite(t)) return "null";
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(9) << t;
-  return os.str();
-}
-
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", static_cast<unsigned char>(c));
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
+std::string Stamp(double t) { return JsonStamp(t, 9); }
+std::string Quote(const std::string& s) { return JsonQuote(s); }
 
 std::string StatsJson(const ErrorStats& s, const std::string& indent) {
   std::ostringstream os;
