@@ -23,11 +23,11 @@ void ImuInitializer::ThrowUnitError(const Eigen::Vector3d& acc_mean) const {
   throw std::runtime_error(why.str());
 }
 
-ImuInitializer::Stats ImuInitializer::StatsOf(std::vector<ImuSample>::const_iterator begin,
-                                              std::vector<ImuSample>::const_iterator end) {
+ImuStats ImuStatsOf(std::vector<ImuSample>::const_iterator begin,
+                    std::vector<ImuSample>::const_iterator end) {
   const double n = static_cast<double>(std::max<std::ptrdiff_t>(1, end - begin));
-  Stats s{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-          Eigen::Vector3d::Zero()};
+  ImuStats s{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+             Eigen::Vector3d::Zero()};
   for (auto it = begin; it != end; ++it) {
     s.acc_mean += it->acc / n;
     s.gyro_mean += it->gyro / n;
@@ -42,7 +42,7 @@ ImuInitializer::Stats ImuInitializer::StatsOf(std::vector<ImuSample>::const_iter
 }
 
 bool ImuInitializer::SettleFirstWindow(double now) {
-  const Stats s = StatsOf(window_.begin(), window_.end());
+  const ImuStats s = ImuStatsOf(window_.begin(), window_.end());
   // A unit error shows whether the platform is still or not (no motion keeps the mean
   // specific force of a whole window at a third or three times gravity), and it also
   // inflates the spread past max_acc_std: judged first, so it is named, not taken for motion.
@@ -65,7 +65,8 @@ bool ImuInitializer::SettleFirstWindow(double now) {
 
 bool ImuInitializer::ChunkShowsMotion() const {
   const auto split = window_.begin() + static_cast<std::ptrdiff_t>(chunk_begin_);
-  const Stats still = StatsOf(window_.begin(), split), chunk = StatsOf(split, window_.end());
+  const ImuStats still = ImuStatsOf(window_.begin(), split),
+                 chunk = ImuStatsOf(split, window_.end());
   const double n_still = static_cast<double>(chunk_begin_);
   const double n_chunk = static_cast<double>(window_.size() - chunk_begin_);
   const double k = params_.onset_sigma, se = std::sqrt(1.0 / n_still + 1.0 / n_chunk);
@@ -83,7 +84,7 @@ bool ImuInitializer::ChunkShowsMotion() const {
 
 ImuInitResult ImuInitializer::Finish(size_t still_samples) const {
   const auto end = window_.begin() + static_cast<std::ptrdiff_t>(still_samples);
-  const Stats s = StatsOf(window_.begin(), end);
+  const ImuStats s = ImuStatsOf(window_.begin(), end);
   ImuInitResult out;
   out.samples = static_cast<int>(still_samples);
   out.state.time = window_[still_samples - 1].time;

@@ -33,6 +33,14 @@ struct ImuInitResult {
   int samples = 0;
 };
 
+// Per-axis mean and standard deviation (dividing by n) of a run of IMU samples: what the still
+// start and the zero-velocity test (lio/zero_velocity.h) judge stillness by.
+struct ImuStats {
+  Eigen::Vector3d acc_mean, acc_std, gyro_mean, gyro_std;
+};
+ImuStats ImuStatsOf(std::vector<ImuSample>::const_iterator begin,
+                    std::vector<ImuSample>::const_iterator end);
+
 class ImuInitializer {
  public:
   explicit ImuInitializer(const ImuInitParams& params) : params_(params) {}
@@ -49,12 +57,6 @@ class ImuInitializer {
   const std::string& last_rejection() const { return last_rejection_; }
 
  private:
-  // The still window's statistics, per axis.
-  struct Stats {
-    Eigen::Vector3d acc_mean, acc_std, gyro_mean, gyro_std;
-  };
-  static Stats StatsOf(std::vector<ImuSample>::const_iterator begin,
-                       std::vector<ImuSample>::const_iterator end);
   // The first `duration` of data: still (else the window restarts), gravity as configured.
   bool SettleFirstWindow(double now);
   // The chunk [chunk_begin_, end) against the still samples before it.

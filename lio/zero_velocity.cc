@@ -1,8 +1,11 @@
 #include "lio/zero_velocity.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "lio/imu_initializer.h"
 
 namespace ealio::lio {
 namespace {
@@ -27,26 +30,19 @@ void Validate(const ZeroVelocityParams& params) {
 StillnessTest TestStillness(const std::vector<ImuSample>& samples, double t0, double t1,
                             const Eigen::Vector3d& gyro_bias, double gravity,
                             const ZeroVelocityParams& params) {
+  // The samples are in time order (Odometry::ImuCovering's).
+  const auto by_time = [](const ImuSample& s, double t) { return s.time < t; };
+  const auto begin = std::lower_bound(samples.begin(), samples.end(), t0, by_time);
+  const auto end = std::upper_bound(samples.begin(), samples.end(), t1,
+                                    [](double t, const ImuSample& s) { return t < s.time; });
   StillnessTest out;
-  Eigen::Vector3d acc_sum = Eigen::Vector3d::Zero(), gyro_sum = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acc_sq = Eigen::Vector3d::Zero(), gyro_sq = Eigen::Vector3d::Zero();
-  for (const ImuSample& s : samples) {
-    if (s.time < t0 || s.time > t1) continue;
-    ++out.samples;
-    acc_sum += s.acc;
-    gyro_sum += s.gyro;
-    acc_sq += s.acc.cwiseAbs2();
-    gyro_sq += s.gyro.cwiseAbs2();
-  }
+  out.samples = static_cast<int>(std::max<std::ptrdiff_t>(0, end - begin));
   if (out.samples < params.min_samples) return out;
-  const double n = out.samples;
-  const Eigen::Vector3d acc_mean = acc_sum / n, gyro_mean = gyro_sum / n;
-  // Per-axis variances from the sums; the means are near g and the bias, well within the
-  // range where this loses nothing at double precision for a scan's few hundred samples.
-  out.acc_std = (acc_sq / n - acc_mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt().maxCoeff();
-  out.gyro_std = (gyro_sq / n - gyro_mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt().maxCoeff();
-  out.gyro_rate = (gyro_mean - gyro_bias).norm();
-  out.gravity_deviation = std::abs(acc_mean.norm() - gravity);
+  const ImuStats s = ImuStatsOf(begin, end);
+  out.acc_std = s.acc_std.maxCoeff();
+  out.gyro_std = s.gyro_std.maxCoeff();
+  out.gyro_rate = (s.gyro_mean - gyro_bias).norm();
+  out.gravity_deviation = std::abs(s.acc_mean.norm() - gravity);
   out.still = out.acc_std < params.max_acc_std && out.gyro_std < params.max_gyro_std &&
               out.gyro_rate < params.max_gyro_rate &&
               out.gravity_deviation < params.max_gravity_deviation;
