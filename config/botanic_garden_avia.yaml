@@ -103,6 +103,9 @@ estimator:
   init_velocity_sigma: 0.05
   init_acc_bias_sigma: 0.1
   init_gyro_bias_sigma: 5.0e-3
+  estimate_gravity: true         # estimate the world gravity's tilt (a still start puts a
+                                 # horizontal accelerometer bias into the vertical)
+  gravity_tilt_sigma: 0.02       # rad, its prior at the still start's vertical
 
 weak_directions:                 # translation the scan's LiDAR residuals hardly constrain
   enabled: false                 # mask it out of them: along it the state comes from the IMU alone
@@ -137,12 +140,14 @@ map_update:                      # the degeneracy-guided voxel update (mode full
   protect_confidence: 0.80
   protect_margin: 0.10
   max_consecutive_gated: 10      # then one scan is inserted anyway (0: never)
-  policy: paper                  # paper (s_deg < tau_global gates the scan) | uncertainty
+  policy: unmapped               # paper (s_deg < tau_global gates the scan) | uncertainty
                                  # (gates where the pose's standard deviation, translation or
                                  # rotation times the lever, exceeds uncertainty_fraction of
                                  # map.voxel_size) |
                                  # direction_aware (every scan enters; while it is weak along a
-                                 # translation direction only points on surfaces parallel to it)
+                                 # translation direction only points on surfaces parallel to it) |
+                                 # unmapped (a scan the paper's gate refuses still creates
+                                 # voxels where the map has none, and touches no existing one)
   uncertainty_fraction: 0.1      # uncertainty: of map.voxel_size
   uncertainty_lever: 10.0        # m; uncertainty: a rotation error's reach
   direction_max_condition: 100.0 # direction_aware: kappa_t above this makes its direction weak

@@ -168,8 +168,22 @@ Vector3d Preintegration::CorrectedDeltaP(const Vector3d& ba, const Vector3d& bg)
   return delta_p_ + dp_dba_ * (ba - bias_acc_) + dp_dbg_ * (bg - bias_gyro_);
 }
 
+Vector3d TiltedGravity(const Eigen::Vector2d& theta, double g) {
+  return so3::Exp(Vector3d(theta.x(), theta.y(), 0.0)) * GravityVector(g);
+}
+
+Eigen::Matrix<double, 3, 2> TiltedGravityJacobian(const Eigen::Vector2d& theta, double g) {
+  // Exp(phi + d) ~= Exp(phi) Exp(Jr(phi) d) and Exp(w) g0 ~= g0 - [g0]x w.
+  const Vector3d phi(theta.x(), theta.y(), 0.0);
+  const Eigen::Matrix3d J = -so3::Exp(phi) * so3::Hat(GravityVector(g)) * so3::RightJacobian(phi);
+  return J.leftCols<2>();
+}
+
 NavState Preintegration::Predict(const NavState& s) const {
-  const Vector3d g = GravityVector(noise_.gravity);
+  return Predict(s, GravityVector(noise_.gravity));
+}
+
+NavState Preintegration::Predict(const NavState& s, const Vector3d& g) const {
   const double dt = delta_t_;
   NavState out = s;
   out.time = s.time + dt;

@@ -27,6 +27,14 @@ struct ImuNoiseParams {
 // The world frame is gravity-aligned with z up: gravity = (0, 0, -g).
 inline Eigen::Vector3d GravityVector(double g) { return Eigen::Vector3d(0.0, 0.0, -g); }
 
+// Gravity tilted from (0, 0, -g) by a rotation about the world's x and y axes:
+// g(theta) = Exp([theta_x, theta_y, 0]) (0, 0, -g). A still start cannot tell a horizontal
+// accelerometer bias from a tilt of the world, so the world it fixes is off the true vertical
+// by about |b_a,xy| / g; estimating theta lets the first turns take the difference back.
+Eigen::Vector3d TiltedGravity(const Eigen::Vector2d& theta, double g);
+// d g(theta) / d theta (3 x 2).
+Eigen::Matrix<double, 3, 2> TiltedGravityJacobian(const Eigen::Vector2d& theta, double g);
+
 constexpr int kPreP = 0;
 constexpr int kPreR = 3;
 constexpr int kPreV = 6;
@@ -77,8 +85,10 @@ class Preintegration {
   Eigen::Vector3d CorrectedDeltaV(const Eigen::Vector3d& ba, const Eigen::Vector3d& bg) const;
   Eigen::Vector3d CorrectedDeltaP(const Eigen::Vector3d& ba, const Eigen::Vector3d& bg) const;
 
-  // The state at the end of the interval predicted from `start` (biases kept).
+  // The state at the end of the interval predicted from `start` (biases kept), under
+  // GravityVector(noise().gravity) or the given world gravity.
   NavState Predict(const NavState& start) const;
+  NavState Predict(const NavState& start, const Eigen::Vector3d& gravity) const;
 
   // The 15-d residual between two states (Forster eq. 45, with first-order bias correction):
   // r = [R_i^T(p_j - p_i - v_i dt - g dt^2/2) - dp, Log(dR^T R_i^T R_j),

@@ -60,6 +60,7 @@ bool MapUpdatePolicy::FrameAccepted(const DegeneracyAssessment& a) const {
   if (params_.mode == MapUpdateMode::kPlain) return true;
   switch (params_.policy) {
     case GatePolicy::kPaper:
+    case GatePolicy::kUnmapped:
       return FrameAccepted(a.s_deg);
     case GatePolicy::kUncertainty: {
       const double error =
@@ -108,6 +109,9 @@ VoxelVerdict MapUpdatePolicy::Decide(const std::optional<double>& existing_confi
   RequireUnit(s_deg, "s_deg");
   if (params_.policy == GatePolicy::kPaper && !FrameAccepted(s_deg)) {
     return {VoxelVerdict::Action::kRefuse, existing_confidence.value_or(0.0)};
+  }
+  if (params_.policy == GatePolicy::kUnmapped && existing_confidence && !FrameAccepted(s_deg)) {
+    return {VoxelVerdict::Action::kRefuse, *existing_confidence};
   }
   // A new voxel, or the fresh voxel that replaces a collided one: q_v = s_deg.
   if (!existing_confidence) return {VoxelVerdict::Action::kInsert, s_deg};

@@ -53,21 +53,28 @@ enum class MapUpdateMode { kPlain, kDegeneracyAware };
 //                    direction_max_normal_cos) do: their place on their surface does not
 //                    depend on the error along d. The map keeps growing where the paper's
 //                    gate starves it.
+//   kUnmapped        eq. (16)'s verdict, applied to the map's existing voxels only: a scan it
+//                    gates cannot add to, dilute or replace a voxel the map holds, but still
+//                    maps space the map has not seen (new voxels at q_v = s_deg; a hash
+//                    collision replaces its bucket's voxel, as under every policy). What a
+//                    poorly constrained scan can corrupt is the structure later scans match
+//                    against; withholding its view of new space only starves the map ahead
+//                    of the platform (a tunnel, a meadow crossed once).
 // Voxel confidence (eq. 17) and protection apply under all three.
-enum class GatePolicy { kPaper, kUncertainty, kDirectionAware };
+enum class GatePolicy { kPaper, kUncertainty, kDirectionAware, kUnmapped };
 
 struct MapUpdateParams {
   MapUpdateMode mode = MapUpdateMode::kDegeneracyAware;
-  double tau_global = 0.56;          // eq. (16)
-  double beta = 0.8;                 // eq. (17): weight kept by the old confidence
-  double protect_confidence = 0.80;  // a voxel at or above this is protected ...
-  double protect_margin = 0.10;      // ... from scans scoring more than this below it
-  GatePolicy policy = GatePolicy::kPaper;
-  double uncertainty_fraction = 0.1;        // kUncertainty: of voxel_size
-  double uncertainty_lever = 10.0;          // m; kUncertainty: a rotation error's reach
-  double voxel_size = 0.5;                  // m, the map's (the config copies map.voxel_size)
-  double direction_max_condition = 100.0;   // kDirectionAware
-  double direction_max_normal_cos = 0.259;  // kDirectionAware: cos(75 deg)
+  double tau_global = 0.56;                   // eq. (16)
+  double beta = 0.8;                          // eq. (17): weight kept by the old confidence
+  double protect_confidence = 0.80;           // a voxel at or above this is protected ...
+  double protect_margin = 0.10;               // ... from scans scoring more than this below it
+  GatePolicy policy = GatePolicy::kUnmapped;  // measured best on both suites
+  double uncertainty_fraction = 0.1;          // kUncertainty: of voxel_size
+  double uncertainty_lever = 10.0;            // m; kUncertainty: a rotation error's reach
+  double voxel_size = 0.5;                    // m, the map's (the config copies map.voxel_size)
+  double direction_max_condition = 100.0;     // kDirectionAware
+  double direction_max_normal_cos = 0.259;    // kDirectionAware: cos(75 deg)
 };
 
 struct VoxelVerdict {
@@ -96,6 +103,12 @@ class MapUpdatePolicy {
   bool FrameAccepted(double s_deg) const;
   // The gate of the configured policy (see GatePolicy); eq. (16) under kPaper.
   bool FrameAccepted(const DegeneracyAssessment& assessment) const;
+  // Whether a scan the gate refuses still fills the voxels the map does not hold (kUnmapped);
+  // the caller then inserts it at its own score and Decide refuses the existing voxels.
+  bool GatedScansFillUnmapped() const {
+    return params_.mode == MapUpdateMode::kDegeneracyAware &&
+           params_.policy == GatePolicy::kUnmapped;
+  }
   // kDirectionAware: the world directions along which the scan's points must be independent
   // of the pose error; empty when the scan is not weak or under the other policies.
   std::vector<Eigen::Vector3d> WeakDirections(const DegeneracyAssessment& assessment) const;
@@ -109,7 +122,8 @@ class MapUpdatePolicy {
   // The verdict for one voxel touched by a scan: existing_confidence is the voxel's q_v, or empty
   // for a voxel about to be created (including a collision replacement). Under kPaper it
   // refuses everything of a scan eq. (16) gates, so a decider that calls only Decide is
-  // enough; under the other policies the caller applies the gate first. Throws DegeneracyError if
+  // enough; under kUnmapped it refuses only the existing voxels of such a scan; under the
+  // other two the caller applies the gate first. Throws DegeneracyError if
   // s_deg or the confidence is not in [0, 1].
   VoxelVerdict Decide(const std::optional<double>& existing_confidence, double s_deg) const;
 

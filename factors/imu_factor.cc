@@ -1,7 +1,9 @@
 #include "factors/imu_factor.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -35,8 +37,13 @@ Matrix15d SqrtInformation(const Matrix15d& covariance, const ImuFactorParams& pa
 
 }  // namespace
 
-ImuFactor::ImuFactor(const Preintegration& preintegration, const ImuFactorParams& params)
+ImuFactor::ImuFactor(const Preintegration& preintegration, const ImuFactorParams& params,
+                     Gravity gravity)
     : preintegration_(preintegration) {
+  set_num_residuals(15);
+  std::vector<int32_t>* sizes = mutable_parameter_block_sizes();
+  *sizes = {kPoseSize, kSpeedBiasSize, kPoseSize, kSpeedBiasSize};
+  if (gravity == Gravity::kEstimated) sizes->push_back(kGravityTiltSize);
   if (!(preintegration.delta_t() > 0.0)) {
     throw std::invalid_argument("ImuFactor: preintegration interval must be positive");
   }
@@ -54,7 +61,11 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
   const Eigen::Map<const Vector3d> vj(parameters[3]), baj(parameters[3] + 3),
       bgj(parameters[3] + 6);
   const double dt = pre.delta_t();
-  const Vector3d g = GravityVector(pre.noise().gravity);
+  const bool tilted = estimates_gravity();
+  const Eigen::Vector2d theta =
+      tilted ? Eigen::Vector2d(parameters[4][0], parameters[4][1]) : Eigen::Vector2d::Zero();
+  const Vector3d g =
+      tilted ? TiltedGravity(theta, pre.noise().gravity) : GravityVector(pre.noise().gravity);
   const Matrix3d Ri_t = qi.toRotationMatrix().transpose();
 
   const Vector3d dp_world = pj - pi - vi * dt - 0.5 * g * dt * dt;
@@ -123,6 +134,15 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
     J.block<3, 3>(kPreBa, 3) = Matrix3d::Identity();
     J.block<3, 3>(kPreBg, 6) = Matrix3d::Identity();
     J = sqrt_info_ * J;
+  }
+  if (tilted && jacobians[4] != nullptr) {
+    // g enters r_p as -R_i^T g dt^2 / 2 and r_v as -R_i^T g dt.
+    const Eigen::Matrix<double, 3, 2> dg = TiltedGravityJacobian(theta, pre.noise().gravity);
+    Eigen::Matrix<double, 15, kGravityTiltSize> J = Eigen::Matrix<double, 15, 2>::Zero();
+    J.block<3, 2>(kPreP, 0) = -0.5 * dt * dt * Ri_t * dg;
+    J.block<3, 2>(kPreV, 0) = -dt * Ri_t * dg;
+    Eigen::Map<Eigen::Matrix<double, 15, kGravityTiltSize, Eigen::RowMajor>> out(jacobians[4]);
+    out = sqrt_info_ * J;
   }
   return true;
 }

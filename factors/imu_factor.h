@@ -4,9 +4,11 @@
 //   r = [R_i^T (p_j - p_i - v_i dt - g dt^2/2) - dp~,  Log(dR~^T R_i^T R_j),
 //        R_i^T (v_j - v_i - g dt) - dv~,  b_a,j - b_a,i,  b_g,j - b_g,i],
 // where ~ marks the first-order bias correction at state i's biases (core/preintegration.h).
+// g is GravityVector(noise().gravity), or, with a fifth parameter block theta (2 values, the
+// world gravity's tilt), TiltedGravity(theta, noise().gravity).
 #pragma once
 
-#include <ceres/sized_cost_function.h>
+#include <ceres/cost_function.h>
 #include <Eigen/Core>
 
 #include "core/pose.h"
@@ -22,17 +24,21 @@ struct ImuFactorParams {
   double relative_min_eigenvalue = 1e-12;
 };
 
-class ImuFactor final
-    : public ceres::SizedCostFunction<15, kPoseSize /* pose i */, kSpeedBiasSize /* speed-bias i */,
-                                      kPoseSize /* pose j */, kSpeedBiasSize /* speed-bias j */> {
+constexpr int kGravityTiltSize = 2;
+
+// Parameter blocks: pose i, speed-bias i, pose j, speed-bias j [, gravity tilt].
+class ImuFactor final : public ceres::CostFunction {
  public:
+  enum class Gravity { kFixed, kEstimated };
+
   // Keeps a copy of `preintegration`. Throws std::invalid_argument if its interval is not
   // positive or its covariance is not finite or is zero.
-  explicit ImuFactor(const Preintegration& preintegration, const ImuFactorParams& params = {});
+  explicit ImuFactor(const Preintegration& preintegration, const ImuFactorParams& params = {},
+                     Gravity gravity = Gravity::kFixed);
 
-  static ImuFactor* Create(const Preintegration& preintegration,
-                           const ImuFactorParams& params = {}) {
-    return new ImuFactor(preintegration, params);
+  static ImuFactor* Create(const Preintegration& preintegration, const ImuFactorParams& params = {},
+                           Gravity gravity = Gravity::kFixed) {
+    return new ImuFactor(preintegration, params, gravity);
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -40,6 +46,7 @@ class ImuFactor final
 
   const Preintegration& preintegration() const { return preintegration_; }
   const Matrix15d& sqrt_information() const { return sqrt_info_; }
+  bool estimates_gravity() const { return parameter_block_sizes().size() == 5; }
 
  private:
   Preintegration preintegration_;

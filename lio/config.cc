@@ -148,14 +148,18 @@ void ReadEstimator(YamlReader& r, OdometryParams* p) {
   r.Read("zero_velocity.min_samples", &z.min_samples);
   r.Read("zero_velocity.velocity_sigma", &z.velocity_sigma);
   r.Read("estimator.init_gyro_bias_sigma", &e.init_gyro_bias_sigma);
+  r.Read("estimator.estimate_gravity", &e.estimate_gravity);
+  r.Read("estimator.gravity_tilt_sigma", &e.gravity_tilt_sigma);
 }
 
 void ReadGatePolicy(YamlReader& r, degeneracy::MapUpdateParams* m) {
   std::string policy;
-  if (r.ReadChoice("map_update.policy", {"paper", "uncertainty", "direction_aware"}, &policy)) {
-    m->policy = policy == "paper"         ? degeneracy::GatePolicy::kPaper
-                : policy == "uncertainty" ? degeneracy::GatePolicy::kUncertainty
-                                          : degeneracy::GatePolicy::kDirectionAware;
+  if (r.ReadChoice("map_update.policy", {"paper", "uncertainty", "direction_aware", "unmapped"},
+                   &policy)) {
+    m->policy = policy == "paper"             ? degeneracy::GatePolicy::kPaper
+                : policy == "uncertainty"     ? degeneracy::GatePolicy::kUncertainty
+                : policy == "direction_aware" ? degeneracy::GatePolicy::kDirectionAware
+                                              : degeneracy::GatePolicy::kUnmapped;
   }
   r.Read("map_update.uncertainty_fraction", &m->uncertainty_fraction);
   r.Read("map_update.uncertainty_lever", &m->uncertainty_lever);
@@ -310,6 +314,7 @@ void CheckEstimatorRanges(const RangeCheck& k, const EstimatorParams& e) {
   k.Positive("estimator.init_velocity_sigma", e.init_velocity_sigma);
   k.Positive("estimator.init_acc_bias_sigma", e.init_acc_bias_sigma);
   k.Positive("estimator.init_gyro_bias_sigma", e.init_gyro_bias_sigma);
+  k.Within("estimator.gravity_tilt_sigma", e.gravity_tilt_sigma, 1e-6, 0.5);
 }
 
 void CheckDegeneracyAndGuardRanges(const RangeCheck& k, const OdometryParams& p) {

@@ -304,7 +304,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   const NavState latest = estimator_.Latest();
   ReportDataProblems(scan, latest.time, &e.warnings);
   const std::vector<ImuSample> imu = ImuCovering(latest.time, scan.time_end, &e.warnings);
-  const ImuPropagation motion(latest, imu, scan.time_end, params_.imu);
+  const ImuPropagation motion(latest, imu, scan.time_end, params_.imu, estimator_.Gravity());
   if (params_.zero_velocity.enabled) {
     e.still = TestStillness(imu, latest.time, scan.time_end, latest.bias_gyro, params_.imu.gravity,
                             params_.zero_velocity)
@@ -329,6 +329,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
       estimator_.AddScan(motion.preintegration(), motion.end(), prepared.body, map_, e.still);
   e.weak_directions = static_cast<int>(report.weak_directions.size());
   e.state = estimator_.Latest();
+  e.gravity_world = estimator_.Gravity();
   e.lidar_used = report.lidar_used;
   e.gicp = report.gicp;
   e.point_to_plane = report.point_to_plane;
@@ -412,8 +413,8 @@ void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
       e->degeneracy.gated = !accepted && !forced;
       e->forced_insert = forced;
       consecutive_gated_ = accepted || forced ? 0 : consecutive_gated_ + 1;
-      if (e->degeneracy.gated) return;
-      if (accepted) score = s_deg;
+      if (e->degeneracy.gated && !policy_.GatedScansFillUnmapped()) return;
+      if (accepted || e->degeneracy.gated) score = s_deg;
       e->degeneracy.points_withheld = WithholdDependentPoints(
           body, R, policy_.WeakDirections(e->degeneracy.assessment), &points_world);
     }

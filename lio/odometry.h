@@ -52,8 +52,10 @@ struct Estimate {
   int angle = 0;
   int solver_iterations = 0;
   bool solver_ok = true;
-  bool still = false;           // the IMU showed the platform at rest: a zero-velocity update
-  int weak_directions = 0;      // translation directions masked out of the LiDAR residuals
+  bool still = false;       // the IMU showed the platform at rest: a zero-velocity update
+  int weak_directions = 0;  // translation directions masked out of the LiDAR residuals
+  // The world gravity the IMU is integrated under (estimator.estimate_gravity tilts it).
+  Eigen::Vector3d gravity_world = Eigen::Vector3d::Zero();
   bool has_degeneracy = false;  // the report below is meaningful
   degeneracy::ScanDegeneracyReport degeneracy;
   bool inserted = false;       // the scan changed the map

@@ -71,6 +71,13 @@ struct EstimatorParams {
   double init_velocity_sigma = 0.05;   // m/s, the platform starts still
   double init_acc_bias_sigma = 0.1;    // m/s^2
   double init_gyro_bias_sigma = 5e-3;  // rad/s
+  // The world gravity's tilt (core/preintegration.h TiltedGravity) is estimated with the states,
+  // from a prior of gravity_tilt_sigma at zero: the still start puts a horizontal accelerometer
+  // bias into the world's vertical, and only a turn separates the two again. Off: gravity is
+  // (0, 0, -g) in the world the still start fixed. On: measured better on the suite
+  // (docs/results.md).
+  bool estimate_gravity = true;
+  double gravity_tilt_sigma = 0.02;  // rad (about init_acc_bias_sigma / g)
   // Translation directions the scan's LiDAR residuals hardly constrain are masked out of them.
   WeakDirectionParams weak_directions;
 };

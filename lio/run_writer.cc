@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <limits>
@@ -40,6 +41,14 @@ double Percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
   return v[i];
+}
+
+// The angle between the world gravity used and the world's -z; 0 for a zero vector (no
+// estimate yet).
+double GravityTiltDeg(const Eigen::Vector3d& g) {
+  const double n = g.norm();
+  if (!(n > 0.0)) return 0.0;
+  return std::acos(std::clamp(-g.z() / n, -1.0, 1.0)) * 180.0 / M_PI;
 }
 
 std::string Fixed(double v, int digits = 3) {
@@ -134,7 +143,7 @@ std::string RunWriter::CsvHeader() {
          degeneracy::ScanReportCsvHeader() +
          ",t_undistort_ms,t_preprocess_ms,t_associate_ms,t_solve_ms,t_degeneracy_ms,t_map_ms,"
          "t_marginalize_ms,t_total_ms,warnings,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz,reset,still,"
-         "weak_directions";
+         "weak_directions,gravity_tilt_deg";
 }
 
 std::string RunWriter::CsvRow(const Estimate& e) {
@@ -158,7 +167,8 @@ std::string RunWriter::CsvRow(const Estimate& e) {
   for (const Eigen::Vector3d* v : {&e.state.v_world, &e.state.bias_acc, &e.state.bias_gyro}) {
     ss << ',' << Fixed(v->x(), 6) << ',' << Fixed(v->y(), 6) << ',' << Fixed(v->z(), 6);
   }
-  ss << ',' << ToString(e.reset) << ',' << e.still << ',' << e.weak_directions;
+  ss << ',' << ToString(e.reset) << ',' << e.still << ',' << e.weak_directions << ','
+     << Fixed(GravityTiltDeg(e.gravity_world), 4);
   return ss.str();
 }
 

@@ -148,9 +148,31 @@ void SlidingWindowEstimator::Restart(const NavState& state, double velocity_sigm
        kSpeedBiasSize,
        nullptr,
        {s.speed_bias, s.speed_bias + kSpeedBiasSize}}};
+  Eigen::VectorXd information = sigma.cwiseInverse();
+  if (e.estimate_gravity) {
+    // The tilt keeps its estimate through a restart; its prior is the initial one again.
+    blocks.push_back({gravity_tilt_,
+                      factors::kGravityTiltSize,
+                      factors::kGravityTiltSize,
+                      nullptr,
+                      {gravity_tilt_, gravity_tilt_ + factors::kGravityTiltSize}});
+    information.conservativeResize(15 + factors::kGravityTiltSize);
+    information.tail<factors::kGravityTiltSize>().setConstant(1.0 / e.gravity_tilt_sigma);
+  }
   prior_ = std::make_unique<factors::MarginalizationFactor>(
-      std::move(blocks), Eigen::MatrixXd(sigma.cwiseInverse().asDiagonal()),
-      Eigen::VectorXd::Zero(15));
+      std::move(blocks), Eigen::MatrixXd(information.asDiagonal()),
+      Eigen::VectorXd::Zero(information.size()));
+}
+
+Eigen::Vector3d SlidingWindowEstimator::Gravity() const {
+  if (!params_.estimator.estimate_gravity) return GravityVector(params_.imu.gravity);
+  return TiltedGravity(Eigen::Vector2d(gravity_tilt_[0], gravity_tilt_[1]), params_.imu.gravity);
+}
+
+std::vector<double*> SlidingWindowEstimator::ImuBlocks(State* a, State* b) {
+  std::vector<double*> blocks = {a->pose, a->speed_bias, b->pose, b->speed_bias};
+  if (params_.estimator.estimate_gravity) blocks.push_back(gravity_tilt_);
+  return blocks;
 }
 
 NavState SlidingWindowEstimator::Latest() const {
@@ -166,7 +188,10 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
   State& s = window_.emplace_back();
   s.time = scan.time;
   WriteState(predicted, s.pose, s.speed_bias);
-  s.imu_from_previous = std::make_unique<factors::ImuFactor>(preintegration);
+  s.imu_from_previous = std::make_unique<factors::ImuFactor>(
+      preintegration, factors::ImuFactorParams{},
+      params_.estimator.estimate_gravity ? factors::ImuFactor::Gravity::kEstimated
+                                         : factors::ImuFactor::Gravity::kFixed);
   if (still) {
     s.zero_velocity =
         std::make_unique<factors::ZeroVelocityFactor>(params_.zero_velocity.velocity_sigma);
@@ -272,8 +297,7 @@ bool SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool last_r
     State& a = window_[i - 1];
     State& b = window_[i];
     if (b.imu_from_previous) {
-      problem.AddResidualBlock(b.imu_from_previous.get(), nullptr, a.pose, a.speed_bias, b.pose,
-                               b.speed_bias);
+      problem.AddResidualBlock(b.imu_from_previous.get(), nullptr, ImuBlocks(&a, &b));
     }
   }
   for (State& s : window_) {
@@ -374,8 +398,7 @@ void SlidingWindowEstimator::MarginalizeOldest() {
     }
     info.AddResidualBlock(prior_.get(), nullptr, blocks, drop);
   }
-  info.AddResidualBlock(next.imu_from_previous.get(), nullptr,
-                        {old.pose, old.speed_bias, next.pose, next.speed_bias}, {0, 1});
+  info.AddResidualBlock(next.imu_from_previous.get(), nullptr, ImuBlocks(&old, &next), {0, 1});
   if (old.lidar_summary) {
     info.AddResidualBlock(old.lidar_summary.get(), nullptr, {old.pose}, {0});
   }

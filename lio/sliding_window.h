@@ -68,6 +68,8 @@ class SlidingWindowEstimator {
 
   // The newest state of the window.
   NavState Latest() const;
+  // The world gravity the IMU factors use: GravityVector(imu.gravity), or its estimated tilt.
+  Eigen::Vector3d Gravity() const;
   int window_states() const { return static_cast<int>(window_.size()); }
 
   // Adds the state at scan.time, predicted from Latest() by `preintegration` (which must
@@ -103,6 +105,8 @@ class SlidingWindowEstimator {
   // estimator.weak_directions is enabled) and records them in the report.
   void MaskWeakDirections(ceres::Problem* problem, State* newest, LidarTerms* terms,
                           SolveReport* report) const;
+  // The parameter blocks of the IMU factor from a to b (the gravity tilt last, when estimated).
+  std::vector<double*> ImuBlocks(State* a, State* b);
   void SummarizeLidar(State* newest, const LidarTerms& terms);
   void MarginalizeOldest();
 
@@ -110,6 +114,8 @@ class SlidingWindowEstimator {
   factors::PoseManifold pose_manifold_;
   std::deque<State> window_;
   std::unique_ptr<factors::MarginalizationFactor> prior_;
+  // The world gravity's tilt (estimator.estimate_gravity); kept across restarts.
+  double gravity_tilt_[factors::kGravityTiltSize] = {0.0, 0.0};
   // The translation directions masked at the last scan (hysteresis, lio/weak_directions.h).
   std::vector<Eigen::Vector3d> masked_directions_;
 };

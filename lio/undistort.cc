@@ -8,15 +8,20 @@ namespace ealio::lio {
 
 ImuPropagation::ImuPropagation(const NavState& start, const std::vector<ImuSample>& samples,
                                double t_end, const ImuNoiseParams& noise)
+    : ImuPropagation(start, samples, t_end, noise, GravityVector(noise.gravity)) {}
+
+ImuPropagation::ImuPropagation(const NavState& start, const std::vector<ImuSample>& samples,
+                               double t_end, const ImuNoiseParams& noise,
+                               const Eigen::Vector3d& gravity)
     : preintegration_(start.bias_acc, start.bias_gyro, noise), end_(start) {
   poses_.push_back({start.time, start.q_world_imu, start.p_world_imu});
   if (t_end > start.time) {
     preintegration_.IntegrateSamples(samples, start.time, t_end, [&](double t) {
-      const NavState s = preintegration_.Predict(start);
+      const NavState s = preintegration_.Predict(start, gravity);
       poses_.push_back({t, s.q_world_imu, s.p_world_imu});
     });
   }
-  end_ = preintegration_.Predict(start);
+  end_ = preintegration_.Predict(start, gravity);
   end_.time = t_end;
   for (std::size_t k = 0; k + 1 < poses_.size(); ++k) {
     steps_.push_back(MakeSlerpStep(poses_[k].q, poses_[k + 1].q));

@@ -17,9 +17,12 @@ namespace ealio::lio {
 // The IMU poses between a start state and a later time, by preintegration.
 class ImuPropagation {
  public:
-  // Integrates `samples` from start.time to t_end (samples must cover the interval).
+  // Integrates `samples` from start.time to t_end (samples must cover the interval), under
+  // GravityVector(noise.gravity) or the given world gravity.
   ImuPropagation(const NavState& start, const std::vector<ImuSample>& samples, double t_end,
                  const ImuNoiseParams& noise);
+  ImuPropagation(const NavState& start, const std::vector<ImuSample>& samples, double t_end,
+                 const ImuNoiseParams& noise, const Eigen::Vector3d& gravity);
 
   const Preintegration& preintegration() const { return preintegration_; }
   // The predicted state at t_end.

@@ -1,5 +1,5 @@
 // The gate policies beside the paper's (degeneracy/map_update_policy.h: kUncertainty,
-// kDirectionAware) and the pose uncertainty they read (degeneracy/degeneracy_score.h).
+// kDirectionAware, kUnmapped) and the pose uncertainty they read (degeneracy/degeneracy_score.h).
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -107,6 +107,35 @@ TEST(GatePolicy, DecideDoesNotGateUnderTheOtherPolicies) {
   const VoxelVerdict v = direction.Decide(std::nullopt, 0.3);
   EXPECT_EQ(v.action, VoxelVerdict::Action::kInsert);
   EXPECT_DOUBLE_EQ(v.confidence, 0.3);
+}
+
+TEST(GatePolicy, UnmappedLetsAGatedScanCreateVoxelsButTouchNoExistingOne) {
+  const MapUpdatePolicy unmapped(Policy(GatePolicy::kUnmapped));
+  EXPECT_TRUE(unmapped.GatedScansFillUnmapped());
+  EXPECT_FALSE(MapUpdatePolicy(Policy(GatePolicy::kPaper)).GatedScansFillUnmapped());
+  // The frame verdict is the paper's, so the scan is still reported as gated.
+  const DegeneracyAssessment tunnel = Assessed(Diagonal({1.0, 1e4, 1e4}, {1e4, 1e4, 1e4}));
+  EXPECT_EQ(unmapped.FrameAccepted(tunnel),
+            MapUpdatePolicy(Policy(GatePolicy::kPaper)).FrameAccepted(tunnel));
+  EXPECT_FALSE(unmapped.FrameAccepted(0.3));
+  // Gated (0.3 < tau): a new voxel enters at q_v = s_deg; an existing one, however weak, keeps
+  // its points and its confidence.
+  const VoxelVerdict created = unmapped.Decide(std::nullopt, 0.3);
+  EXPECT_EQ(created.action, VoxelVerdict::Action::kInsert);
+  EXPECT_DOUBLE_EQ(created.confidence, 0.3);
+  const VoxelVerdict kept = unmapped.Decide(0.2, 0.3);
+  EXPECT_EQ(kept.action, VoxelVerdict::Action::kRefuse);
+  EXPECT_DOUBLE_EQ(kept.confidence, 0.2);
+  // Accepted: eq. (17) as under the paper's policy.
+  const VoxelVerdict paper = MapUpdatePolicy(Policy(GatePolicy::kPaper)).Decide(0.6, 0.9);
+  const VoxelVerdict same = unmapped.Decide(0.6, 0.9);
+  EXPECT_EQ(same.action, paper.action);
+  EXPECT_DOUBLE_EQ(same.confidence, paper.confidence);
+  // In plain mode nothing is gated and nothing fills: every scan enters whole.
+  MapUpdateParams plain = Policy(GatePolicy::kUnmapped);
+  plain.mode = MapUpdateMode::kPlain;
+  EXPECT_FALSE(MapUpdatePolicy(plain).GatedScansFillUnmapped());
+  EXPECT_EQ(MapUpdatePolicy(plain).Decide(0.2, 0.3).action, VoxelVerdict::Action::kInsert);
 }
 
 TEST(GatePolicy, RejectsBadParameters) {

@@ -97,8 +97,15 @@ TEST(MapUpdatePolicy, LowScoreScanDoesNotDiluteAHighConfidenceVoxel) {
   EXPECT_EQ(MapUpdatePolicy(p).Decide(0.95, 0.7).action, Action::kInsert);
 }
 
+// The paper's policy (the default is kUnmapped, test/degeneracy/gate_policy_test.cc).
+MapUpdateParams PaperPolicy() {
+  MapUpdateParams p;
+  p.policy = GatePolicy::kPaper;
+  return p;
+}
+
 TEST(MapUpdatePolicy, GatedScanIsRefusedEverywhere) {
-  const MapUpdatePolicy policy;  // tau 0.62
+  const MapUpdatePolicy policy(PaperPolicy());
   EXPECT_EQ(policy.Decide(std::nullopt, 0.5).action, Action::kRefuse);
   EXPECT_EQ(policy.Decide(0.3, 0.5).action, Action::kRefuse);
   EXPECT_EQ(policy.Decide(0.3, 0.5).confidence, 0.3);
@@ -120,7 +127,7 @@ TEST(MapUpdatePolicy, RejectsOutOfRangeInput) {
 // With the real voxel map: a scan below tau_global changes nothing, whether the pipeline skips
 // Insert on FrameAccepted or passes the decider anyway.
 TEST(MapUpdatePolicyWithVoxelMap, GatedScanLeavesTheMapUnchanged) {
-  const MapUpdatePolicy policy;
+  const MapUpdatePolicy policy(PaperPolicy());
   mapping::VoxelMap map(SmallMap());
   map.Insert(FloorPatch(0.1), MakeDecider(policy, 0.9));
   const MapState before = Snapshot(map);

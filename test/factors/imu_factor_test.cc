@@ -1,5 +1,6 @@
 // The IMU preintegration factor: zero residual on exact data, agreement with core's
-// Preintegration::Residual, Jacobians of all four blocks, bad input.
+// Preintegration::Residual, Jacobians of all four blocks (five with the gravity tilt), bad
+// input.
 #include "factors/imu_factor.h"
 
 #include <cmath>
@@ -112,6 +113,64 @@ TEST_F(ImuFactorTest, JacobiansMatchNumericForEveryBlock) {
                        {PoseBlock(si), SpeedBiasBlock(si), PoseBlock(sj), SpeedBiasBlock(sj)});
     ASSERT_TRUE(report.evaluated);
     EXPECT_LT(report.max_relative_error, 1e-6) << "trial " << trial << "\n" << report.log;
+  }
+}
+
+// With the gravity tilt as a fifth block: at zero tilt the factor is the fixed-gravity one;
+// a tilt changes only the position and velocity residuals; every Jacobian, the tilt's
+// included, matches the numeric one.
+TEST_F(ImuFactorTest, GravityTiltBlockAgreesAtZeroAndHasExactJacobians) {
+  const Preintegration pre = Integrate(ba_, bg_);
+  const ImuFactor fixed(pre);
+  const ImuFactor tilted(pre, {}, ImuFactor::Gravity::kEstimated);
+  EXPECT_FALSE(fixed.estimates_gravity());
+  ASSERT_TRUE(tilted.estimates_gravity());
+  ASSERT_EQ(tilted.parameter_block_sizes().size(), 5u);
+  EXPECT_EQ(tilted.parameter_block_sizes()[4], kGravityTiltSize);
+  const NavState si = motion_.State(t0_, ba_, bg_), sj = motion_.State(t1_, ba_, bg_);
+  const std::vector<double> a = PoseBlock(si), b = SpeedBiasBlock(si), c = PoseBlock(sj),
+                            d = SpeedBiasBlock(sj), zero = {0.0, 0.0}, tilt = {0.01, -0.02};
+  const double* at_zero[] = {a.data(), b.data(), c.data(), d.data(), zero.data()};
+  const double* at_tilt[] = {a.data(), b.data(), c.data(), d.data(), tilt.data()};
+  Vector15d r0, r1;
+  ASSERT_TRUE(tilted.Evaluate(at_zero, r0.data(), nullptr));
+  ASSERT_TRUE(tilted.Evaluate(at_tilt, r1.data(), nullptr));
+  EXPECT_LT((r0 - Evaluate(fixed, si, sj)).norm(), 1e-12);
+  const Vector15d raw = fixed.sqrt_information().inverse() * (r1 - r0);
+  EXPECT_GT(raw.segment<3>(kPreV).norm(), 1e-3);  // 0.022 rad of 9.8 m/s^2 over 0.5 s
+  EXPECT_LT(raw.segment<3>(kPreR).norm(), 1e-9);
+  EXPECT_LT(raw.tail<6>().norm(), 1e-9);
+
+  std::mt19937 rng(13);
+  const PoseManifold pose_manifold;
+  for (int trial = 0; trial < 50; ++trial) {
+    NavState i = motion_.State(t0_, ba_ + RandomVector(&rng, 0.05), bg_ + RandomVector(&rng, 0.01));
+    NavState j = motion_.State(t1_, ba_ + RandomVector(&rng, 0.05), bg_ + RandomVector(&rng, 0.01));
+    i.q_world_imu = i.q_world_imu * so3::ExpQuat(RandomVector(&rng, 0.3));
+    const Vector3d t = RandomVector(&rng, 0.05);
+    const auto report = CheckJacobians(
+        tilted, {&pose_manifold, nullptr, &pose_manifold, nullptr, nullptr},
+        {PoseBlock(i), SpeedBiasBlock(i), PoseBlock(j), SpeedBiasBlock(j), {t.x(), t.y()}});
+    ASSERT_TRUE(report.evaluated);
+    EXPECT_LT(report.max_relative_error, 1e-6) << "trial " << trial << "\n" << report.log;
+  }
+}
+
+TEST(TiltedGravity, KeepsTheMagnitudeAndTiltsAboutTheGivenAxes) {
+  const double g = 9.80665;
+  EXPECT_EQ(TiltedGravity(Eigen::Vector2d::Zero(), g), GravityVector(g));
+  const Vector3d about_y = TiltedGravity(Eigen::Vector2d(0.0, 0.1), g);
+  EXPECT_NEAR(about_y.norm(), g, 1e-12);
+  EXPECT_NEAR(about_y.x(), -g * std::sin(0.1), 1e-12);  // Exp(0.1 y) (0, 0, -g)
+  EXPECT_NEAR(about_y.y(), 0.0, 1e-12);
+  // The Jacobian against central differences.
+  const Eigen::Vector2d theta(0.03, -0.07);
+  const Eigen::Matrix<double, 3, 2> J = TiltedGravityJacobian(theta, g);
+  for (int k = 0; k < 2; ++k) {
+    Eigen::Vector2d h = Eigen::Vector2d::Zero();
+    h[k] = 1e-6;
+    const Vector3d numeric = (TiltedGravity(theta + h, g) - TiltedGravity(theta - h, g)) / 2e-6;
+    EXPECT_LT((J.col(k) - numeric).norm(), 1e-7) << "column " << k;
   }
 }
 

@@ -1,6 +1,7 @@
 #include "lio/odometry.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -122,6 +123,54 @@ TEST(Odometry, FullModeReportsDegeneracyAndMapChanges) {
   }
   EXPECT_GE(assessed, 50);
   EXPECT_GT(inserted, 0);
+}
+
+// With a gate no scan passes, the paper's policy freezes the map after the bootstrap, while
+// kUnmapped lets the gated scans map new space and adds nothing to a voxel the map holds (a
+// hash collision still replaces its bucket's voxel, as for every scan).
+TEST(Odometry, UnmappedPolicyGrowsTheMapWithoutTouchingItsVoxels) {
+  Config config = SimConfig();
+  config.odometry.map_update.tau_global = 1.0;
+  config.odometry.max_consecutive_gated = 0;
+  config.odometry.map_update.policy = degeneracy::GatePolicy::kPaper;
+  Config unmapped = config;
+  unmapped.odometry.map_update.policy = degeneracy::GatePolicy::kUnmapped;
+  int created_paper = 0, created_unmapped = 0, gated = 0;
+  for (const Estimate& e : RunOdometry(ShortDemoSequence().output.bag, config)) {
+    if (e.has_degeneracy) created_paper += e.degeneracy.voxels_created;
+  }
+  for (const Estimate& e : RunOdometry(ShortDemoSequence().output.bag, unmapped)) {
+    if (!e.has_degeneracy) continue;
+    gated += e.degeneracy.gated;
+    created_unmapped += e.degeneracy.voxels_created;
+    EXPECT_EQ(e.degeneracy.voxels_updated, 0);
+  }
+  EXPECT_GE(gated, 50);
+  EXPECT_EQ(created_paper, 0);
+  EXPECT_GT(created_unmapped, 100);
+}
+
+// Estimating the gravity's tilt keeps its magnitude, moves it off the still start's vertical
+// by a fraction of a degree (the horizontal accelerometer bias over g is ~0.35 deg here), and
+// still tracks; off, the world's gravity stays (0, 0, -g) exactly.
+TEST(Odometry, EstimatedGravityKeepsItsMagnitudeAndTracks) {
+  Config config = SimConfig();
+  config.odometry.estimator.estimate_gravity = false;
+  const double g = config.odometry.imu.gravity;
+  for (const Estimate& e : RunOdometry(ShortDemoSequence().output.bag, config)) {
+    EXPECT_EQ(e.gravity_world, GravityVector(g));
+  }
+  config.odometry.estimator.estimate_gravity = true;
+  const std::vector<Estimate> estimates = RunOdometry(ShortDemoSequence().output.bag, config);
+  ASSERT_GE(estimates.size(), 55u);
+  double max_tilt = 0.0;
+  for (const Estimate& e : estimates) {
+    EXPECT_NEAR(e.gravity_world.norm(), g, 1e-9);
+    max_tilt = std::max(max_tilt, std::acos(-e.gravity_world.z() / g));
+  }
+  EXPECT_GT(max_tilt, 1e-5);
+  EXPECT_LT(max_tilt, 2.0 * M_PI / 180.0);
+  EXPECT_LT(ApeRmse(estimates), 0.10);
 }
 
 TEST(Odometry, DropsOutOfOrderMeasurementsWithAWarning) {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -54,13 +55,14 @@ TEST(RunWriter, RecordsRestartsAndTheState) {
     b.reset = DivergenceReason::kImuGap;
     b.still = true;
     b.weak_directions = 2;
+    b.gravity_world = Eigen::Vector3d(0.0, std::sin(0.01), -std::cos(0.01)) * 9.8;
     writer.Add(b);
     writer.WriteSummary("completed");
   }
   const std::vector<std::string> lines = Lines(dir + "/scans.csv");
   ASSERT_EQ(lines.size(), 3u);
   const std::vector<std::string> header = Fields(lines[0]);
-  ASSERT_EQ(header.back(), "weak_directions");
+  ASSERT_EQ(header.back(), "gravity_tilt_deg");
   for (int row : {1, 2}) EXPECT_EQ(Fields(lines[row]).size(), header.size()) << lines[row];
   const auto column = [&](const std::string& name) {
     return std::find(header.begin(), header.end(), name) - header.begin();
@@ -70,6 +72,8 @@ TEST(RunWriter, RecordsRestartsAndTheState) {
   EXPECT_EQ(Fields(lines[1])[column("still")], "0");
   EXPECT_EQ(Fields(lines[2])[column("still")], "1");
   EXPECT_EQ(Fields(lines[2])[column("weak_directions")], "2");
+  EXPECT_NEAR(std::stod(Fields(lines[2])[column("gravity_tilt_deg")]), 0.5730, 1e-4);
+  EXPECT_EQ(std::stod(Fields(lines[1])[column("gravity_tilt_deg")]), 0.0);  // no gravity yet
   EXPECT_EQ(std::stod(Fields(lines[1])[column("vx")]), 1.5);
   const std::string summary = ReadFile(dir + "/summary.json");
   EXPECT_NE(summary.find("\"resets\": 1"), std::string::npos) << summary;
