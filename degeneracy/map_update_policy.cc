@@ -107,11 +107,11 @@ VoxelVerdict MapUpdatePolicy::Decide(const std::optional<double>& existing_confi
                                      double s_deg) const {
   if (existing_confidence) RequireUnit(*existing_confidence, "voxel confidence");
   RequireUnit(s_deg, "s_deg");
-  if (params_.policy == GatePolicy::kPaper && !FrameAccepted(s_deg)) {
+  // A gated scan: refused everywhere (kPaper) or in the voxels the map holds (kUnmapped).
+  const bool gates = params_.policy == GatePolicy::kPaper ||
+                     (params_.policy == GatePolicy::kUnmapped && existing_confidence);
+  if (gates && !FrameAccepted(s_deg)) {
     return {VoxelVerdict::Action::kRefuse, existing_confidence.value_or(0.0)};
-  }
-  if (params_.policy == GatePolicy::kUnmapped && existing_confidence && !FrameAccepted(s_deg)) {
-    return {VoxelVerdict::Action::kRefuse, *existing_confidence};
   }
   // A new voxel, or the fresh voxel that replaces a collided one: q_v = s_deg.
   if (!existing_confidence) return {VoxelVerdict::Action::kInsert, s_deg};

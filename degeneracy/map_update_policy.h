@@ -60,7 +60,7 @@ enum class MapUpdateMode { kPlain, kDegeneracyAware };
 //                    poorly constrained scan can corrupt is the structure later scans match
 //                    against; withholding its view of new space only starves the map ahead
 //                    of the platform (a tunnel, a meadow crossed once).
-// Voxel confidence (eq. 17) and protection apply under all three.
+// Voxel confidence (eq. 17) and protection apply under all four.
 enum class GatePolicy { kPaper, kUncertainty, kDirectionAware, kUnmapped };
 
 struct MapUpdateParams {
@@ -69,7 +69,7 @@ struct MapUpdateParams {
   double beta = 0.8;                          // eq. (17): weight kept by the old confidence
   double protect_confidence = 0.80;           // a voxel at or above this is protected ...
   double protect_margin = 0.10;               // ... from scans scoring more than this below it
-  GatePolicy policy = GatePolicy::kUnmapped;  // measured best on both suites
+  GatePolicy policy = GatePolicy::kUnmapped;  // the tables: docs/results.md
   double uncertainty_fraction = 0.1;          // kUncertainty: of voxel_size
   double uncertainty_lever = 10.0;            // m; kUncertainty: a rotation error's reach
   double voxel_size = 0.5;                    // m, the map's (the config copies map.voxel_size)

@@ -414,7 +414,7 @@ void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
       e->forced_insert = forced;
       consecutive_gated_ = accepted || forced ? 0 : consecutive_gated_ + 1;
       if (e->degeneracy.gated && !policy_.GatedScansFillUnmapped()) return;
-      if (accepted || e->degeneracy.gated) score = s_deg;
+      if (!forced) score = s_deg;
       e->degeneracy.points_withheld = WithholdDependentPoints(
           body, R, policy_.WeakDirections(e->degeneracy.assessment), &points_world);
     }

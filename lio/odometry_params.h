@@ -77,7 +77,7 @@ struct EstimatorParams {
   // (0, 0, -g) in the world the still start fixed. On: measured better on the suite
   // (docs/results.md).
   bool estimate_gravity = true;
-  double gravity_tilt_sigma = 0.02;  // rad (about init_acc_bias_sigma / g)
+  double gravity_tilt_sigma = 0.02;  // rad (twice init_acc_bias_sigma / g)
   // Translation directions the scan's LiDAR residuals hardly constrain are masked out of them.
   WeakDirectionParams weak_directions;
 };

@@ -5,7 +5,7 @@
 #                                         build-asan/, every test but the Release-speed jobs
 #   scripts/test.sh --sanitize-libraries  the same for the library floors only (core, io,
 #                                         factors, mapping, degeneracy): what parses input and
-#                                         what indexes arrays, in a third of the build time
+#                                         what indexes arrays (13 min from scratch on 2 cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
