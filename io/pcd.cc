@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -142,12 +143,20 @@ std::vector<PcdPoint> ReadPcd(const std::string& path) {
   CheckPcdHeader(path);
   pcl::PCLPointCloud2 blob;
   int rc = -1;
+  // PCL prints its own line on a bad file; the error thrown here is the one message.
+  const pcl::console::VERBOSITY_LEVEL verbosity = pcl::console::getVerbosityLevel();
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   try {
     rc = pcl::PCDReader().read(path, blob);
   } catch (const std::exception& e) {
+    pcl::console::setVerbosityLevel(verbosity);
     throw IoError(IoErrorCode::kBadFormat, "PCD '" + path + "' does not parse: " + e.what());
   }
-  if (rc != 0) throw IoError(IoErrorCode::kBadFormat, "PCD '" + path + "' does not parse");
+  pcl::console::setVerbosityLevel(verbosity);
+  if (rc != 0) {
+    throw IoError(IoErrorCode::kBadFormat,
+                  "PCD '" + path + "' does not parse (truncated or corrupt data)");
+  }
   bool has_xyz = false;
   for (const auto& f : blob.fields) has_xyz = has_xyz || f.name == "z";
   if (!has_xyz) throw IoError(IoErrorCode::kBadFormat, "PCD '" + path + "' has no x y z fields");

@@ -95,27 +95,75 @@ void WriteTum(const std::string& path, const std::vector<StampedPose>& poses) {
   CheckStream(out, path);
 }
 
-std::vector<StampedPose> ReadKitti(const std::string& path) {
+namespace {
+
+// A pose from the 12 numbers of a row-major [R | t].
+StampedPose PoseFrom3x4(const double* v, double time, const std::string& path, int line_no) {
+  Eigen::Matrix3d r;
+  r << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
+  // A rotation must be orthonormal up to the file's printed precision.
+  if ((r * r.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3 || r.determinant() < 0) {
+    throw IoError(IoErrorCode::kBadFormat,
+                  path + ":" + std::to_string(line_no) + ": not a rotation matrix");
+  }
+  StampedPose pose;
+  pose.time = time;
+  pose.q = Eigen::Quaterniond(r).normalized();
+  pose.p = Eigen::Vector3d(v[3], v[7], v[11]);
+  return pose;
+}
+
+// The rows of a 3x4 pose file with `leading` numbers before the matrix; `time_column` of them
+// is the time (-1: the pose's index).
+std::vector<StampedPose> Read3x4Rows(const std::string& path, size_t leading, int time_column) {
   std::ifstream in = OpenForReading(path);
   std::vector<StampedPose> poses;
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
     if (IsBlankOrComment(line)) continue;
-    const std::vector<double> v = ParseNumbers(line, 12, path, line_no);
-    Eigen::Matrix3d r;
-    r << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
-    // A rotation must be orthonormal up to the file's printed precision.
-    if ((r * r.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3 || r.determinant() < 0) {
-      throw IoError(IoErrorCode::kBadFormat,
-                    path + ":" + std::to_string(line_no) + ": not a rotation matrix");
-    }
-    StampedPose pose;
-    pose.time = static_cast<double>(poses.size());
-    pose.q = Eigen::Quaterniond(r).normalized();
-    pose.p = Eigen::Vector3d(v[3], v[7], v[11]);
-    poses.push_back(pose);
+    const std::vector<double> v = ParseNumbers(line, 12 + leading, path, line_no);
+    const double time = time_column < 0 ? static_cast<double>(poses.size()) : v[time_column];
+    poses.push_back(PoseFrom3x4(v.data() + leading, time, path, line_no));
   }
   return poses;
+}
+
+// The count of numbers on the first line that is neither blank nor a comment; 0 if none.
+size_t FirstRowWidth(const std::string& path) {
+  std::ifstream in = OpenForReading(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (IsBlankOrComment(line)) continue;
+    std::istringstream ss(line);
+    size_t n = 0;
+    for (std::string token; ss >> token;) ++n;
+    return n;
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::vector<StampedPose> ReadKitti(const std::string& path) { return Read3x4Rows(path, 0, -1); }
+
+std::vector<StampedPose> ReadIndexedPoses(const std::string& path) {
+  return Read3x4Rows(path, 2, 1);
+}
+
+std::vector<StampedPose> ReadPoseFile(const std::string& path) {
+  switch (FirstRowWidth(path)) {
+    case 8:
+      return ReadTum(path);
+    case 12:
+      return ReadKitti(path);
+    case 14:
+      return ReadIndexedPoses(path);
+    default:
+      throw IoError(IoErrorCode::kBadFormat,
+                    path +
+                        ": not a pose file (TUM has 8 numbers a line, KITTI 12, "
+                        "'index time 3x4' 14)");
+  }
 }
 
 void WriteKitti(const std::string& path, const std::vector<StampedPose>& poses) {

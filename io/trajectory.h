@@ -20,6 +20,14 @@ void WriteTum(const std::string& path, const std::vector<StampedPose>& poses);
 // Reads a KITTI pose file; KITTI has no times, so pose i gets time = i.
 std::vector<StampedPose> ReadKitti(const std::string& path);
 
+// Reads "index time r11 r12 r13 tx r21 r22 r23 ty r31 r32 r33 tz" lines (a stamped KITTI
+// layout, as BALM's benchmark poses); the index is not checked.
+std::vector<StampedPose> ReadIndexedPoses(const std::string& path);
+
+// Any of the three above, told apart by the numbers on the first line (8, 12 or 14). Throws
+// IoError(kBadFormat) for another count or an empty file.
+std::vector<StampedPose> ReadPoseFile(const std::string& path);
+
 // Writes a KITTI pose file (times are dropped). Throws IoError(kWriteFailed).
 void WriteKitti(const std::string& path, const std::vector<StampedPose>& poses);
 

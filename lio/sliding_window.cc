@@ -342,19 +342,54 @@ bool SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool last_r
 
   if (terms && (last_round || converged)) {
     t0 = std::chrono::steady_clock::now();
-    factors::LidarHessianOptions h = params_.hessian;
-    h.use_angle = h.use_angle && e.mode != Mode::kBaseline;
-    h.angle_layout = e.angle.type == factors::AngleResidualType::kCross
-                         ? factors::AngleResidualLayout::kCross
-                         : factors::AngleResidualLayout::kDot;
-    h.angle_weight = e.angle.weight;
     // The degeneracy score reads the scene's geometry, not what the mask let through.
     terms->mask->active = false;
-    report->hessian = factors::ComputeLidarHessian(problem, newest->pose, terms->ids, h);
+    report->hessian =
+        factors::ComputeLidarHessian(problem, newest->pose, terms->ids, DegeneracyHessianOptions());
     terms->mask->active = !report->weak_directions.empty();
     report->hessian_ms += MsSince(t0);
   }
   return converged;
+}
+
+factors::LidarHessianOptions SlidingWindowEstimator::DegeneracyHessianOptions() const {
+  const EstimatorParams& e = params_.estimator;
+  factors::LidarHessianOptions h = params_.hessian;
+  h.use_angle = h.use_angle && e.mode != Mode::kBaseline;
+  h.angle_layout = e.angle.type == factors::AngleResidualType::kCross
+                       ? factors::AngleResidualLayout::kCross
+                       : factors::AngleResidualLayout::kDot;
+  h.angle_weight = e.angle.weight;
+  return h;
+}
+
+SolveReport SlidingWindowEstimator::LidarTermsAt(const BodyScan& scan, const mapping::VoxelMap& map,
+                                                 const Eigen::Isometry3d& T_world_body) const {
+  SolveReport report;
+  if (map.empty()) return report;
+  State s;
+  s.time = scan.time;
+  SetPose(T_world_body.translation(), Eigen::Quaterniond(T_world_body.linear()).normalized(),
+          s.pose);
+  std::vector<PointMatch> matches(scan.points.size());
+  std::unique_ptr<LidarTerms> terms = Associate(scan, map, s, &matches);
+  if (terms->count() < params_.estimator.min_correspondences) return report;
+  ceres::Problem problem(BorrowingProblemOptions());
+  factors::PoseManifold manifold;
+  problem.AddParameterBlock(s.pose, kPoseSize, &manifold);
+  const EstimatorParams& e = params_.estimator;
+  terms->AddTo(&problem, s.pose, terms->gicp, e.gicp_loss, &terms->ids.gicp);
+  terms->AddTo(&problem, s.pose, terms->point_to_plane, e.point_to_plane_loss,
+               &terms->ids.point_to_plane);
+  terms->AddTo(&problem, s.pose, terms->angle, e.angle_loss, &terms->ids.angle);
+  terms->AddTo(&problem, s.pose, terms->angle_cross, e.angle_loss, &terms->ids.angle);
+  report.lidar_used = true;
+  report.gicp = static_cast<int>(terms->gicp.size());
+  report.point_to_plane = static_cast<int>(terms->point_to_plane.size());
+  report.angle = static_cast<int>(terms->angle.size() + terms->angle_cross.size());
+  report.hessian =
+      factors::ComputeLidarHessian(problem, s.pose, terms->ids, DegeneracyHessianOptions());
+  return report;
 }
 
 void SlidingWindowEstimator::MaskWeakDirections(ceres::Problem* problem, State* newest,

@@ -80,6 +80,14 @@ class SlidingWindowEstimator {
   SolveReport AddScan(const Preintegration& preintegration, const NavState& predicted,
                       const BodyScan& scan, const mapping::VoxelMap& map, bool still = false);
 
+  // The LiDAR terms of `scan` against `map` with the body at `T_world_body`: one association
+  // and no solve, so the degeneracy stage can read scans whose poses are given (a recording's
+  // reference poses, no IMU). The report's correspondence counts, lidar_used and hessian are
+  // set; lidar_used is false when fewer than estimator.min_correspondences points match.
+  // Needs no initialised window.
+  SolveReport LidarTermsAt(const BodyScan& scan, const mapping::VoxelMap& map,
+                           const Eigen::Isometry3d& T_world_body) const;
+
  private:
   struct State {
     double time = 0.0;
@@ -103,6 +111,8 @@ class SlidingWindowEstimator {
              SolveReport* report);
   // Masks the translation directions the terms hardly constrain at the current pose (when
   // estimator.weak_directions is enabled) and records them in the report.
+  // The options the degeneracy stage reads the solved Hessian with, for this mode.
+  factors::LidarHessianOptions DegeneracyHessianOptions() const;
   void MaskWeakDirections(ceres::Problem* problem, State* newest, LidarTerms* terms,
                           SolveReport* report) const;
   // The parameter blocks of the IMU factor from a to b (the gravity tilt last, when estimated).

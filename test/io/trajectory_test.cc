@@ -1,5 +1,6 @@
 #include "io/trajectory.h"
 
+#include <cstdio>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -70,6 +71,48 @@ TEST(Trajectory, KittiRoundTripHasIndexTimes) {
     EXPECT_LT((poses[i].p - back[i].p).norm(), 1e-8);
     EXPECT_LT(poses[i].q.angularDistance(back[i].q), 1e-8);
   }
+}
+
+// "index time 3x4" lines (BALM's benchmark poses): the time is the second column.
+TEST(Trajectory, IndexedPosesCarryTheirTimes) {
+  const std::string kitti = TempPath("i.kitti");
+  const auto poses = SomePoses();
+  WriteKitti(kitti, poses);
+  std::ifstream in(kitti);
+  const std::string path = TempPath("indexed.txt");
+  std::ofstream out(path);
+  out << "# index stamp T_world_lidar\n";
+  std::string line;
+  for (size_t i = 0; std::getline(in, line); ++i) {
+    char stamp[64];
+    std::snprintf(stamp, sizeof(stamp), "%.6f", poses[i].time);
+    out << i << " " << stamp << " " << line << "\n";
+  }
+  out.close();
+  for (const auto& back : {ReadIndexedPoses(path), ReadPoseFile(path)}) {
+    ASSERT_EQ(back.size(), poses.size());
+    for (size_t i = 0; i < poses.size(); ++i) ExpectSame(back[i], poses[i], 1e-6);
+  }
+}
+
+// ReadPoseFile tells the three layouts apart by the first line's width, and refuses others.
+TEST(Trajectory, PoseFileLayoutIsDetectedByItsWidth) {
+  const auto poses = SomePoses();
+  const std::string tum = TempPath("any.tum"), kitti = TempPath("any.kitti");
+  WriteTum(tum, poses);
+  WriteKitti(kitti, poses);
+  const auto from_tum = ReadPoseFile(tum);
+  const auto from_kitti = ReadPoseFile(kitti);
+  ASSERT_EQ(from_tum.size(), poses.size());
+  ASSERT_EQ(from_kitti.size(), poses.size());
+  ExpectSame(from_tum[3], poses[3], 1e-6);
+  EXPECT_EQ(from_kitti[3].time, 3.0);
+  const std::string bad = TempPath("seven.txt");
+  std::ofstream(bad) << "1 2 3 4 5 6 7\n";
+  EXPECT_THROW(ReadPoseFile(bad), IoError);
+  std::ofstream(bad) << "# nothing but a comment\n";
+  EXPECT_THROW(ReadPoseFile(bad), IoError);
+  EXPECT_THROW(ReadPoseFile(TempPath("missing.txt")), IoError);
 }
 
 void ExpectError(const std::string& path, bool tum, IoErrorCode code, const std::string& needle) {
