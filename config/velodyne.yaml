@@ -96,7 +96,7 @@ estimator:
   max_point_to_plane_distance: 0.5 # m
   max_gicp_distance: 1.0         # m
   max_normal_angle_deg: 30.0     # scan vs map normal for an angle residual
-  min_correspondences: 50
+  min_correspondences: 50        # point-to-plane + GICP matches (not angle) a scan needs
   init_position_sigma: 1.0e-3
   init_attitude_sigma: 1.0e-2
   init_yaw_sigma: 1.0e-3

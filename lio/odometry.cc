@@ -341,7 +341,8 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   e.timings.marginalize = report.marginalize_ms;
   if (!report.solver_ok)
     e.warnings.push_back(AtTime(e.time) + "solver failed; IMU prediction kept");
-  if (!report.lidar_used && !map_.empty()) {
+  // While the first scans build the map, a scan with too few matches is expected, not news.
+  if (!report.lidar_used && !map_.empty() && bootstrap_scans_ >= kBootstrapScans) {
     e.warnings.push_back(AtTime(e.time) + "too few LiDAR correspondences; IMU prediction only");
   }
   GuardScan(motion.end(), latest, &report, &e);

@@ -62,7 +62,8 @@ struct EstimatorParams {
   double max_point_to_plane_distance = 0.5;  // m
   double max_gicp_distance = 1.0;            // m, to the voxel mean
   double max_normal_angle_deg = 30.0;        // scan normal vs map normal, for the angle term
-  // Below this many LiDAR correspondences the scan is not used (IMU only) and is reported.
+  // Below this many point-to-plane and GICP correspondences (angle residuals constrain no
+  // position and do not count) the scan is not used (IMU only) and is reported.
   int min_correspondences = 50;
   // Initial prior (standard deviations) on the first state.
   double init_position_sigma = 1e-3;   // m

@@ -70,10 +70,11 @@ struct SlidingWindowEstimator::LidarTerms {
   // Shared by every block above; set before each solve (lio/weak_directions.h).
   std::shared_ptr<factors::TranslationMask> mask = std::make_shared<factors::TranslationMask>();
 
-  int count() const {
-    return static_cast<int>(gicp.size() + point_to_plane.size() + angle.size() +
-                            angle_cross.size());
-  }
+  // The correspondences that constrain the position: an angle residual shares its point with
+  // a point-to-plane one and says nothing about translation, so it does not make a match
+  // count. (Counting it let a scan of a one-scan map register on 48 planes in `angle` mode,
+  // which the baseline leaves to the IMU: a 0.4 deg tilt the sparse corridor never lost.)
+  int position_count() const { return static_cast<int>(gicp.size() + point_to_plane.size()); }
 
   // With no robust loss, the points of a type share batched residual blocks (Ceres' per-block
   // overhead dominates at thousands of points; bench/factors_benchmark.cc finds blocks of 256
@@ -207,7 +208,7 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
     auto t0 = std::chrono::steady_clock::now();
     terms = map.empty() ? nullptr : Associate(scan, map, s, &matches);
     report.associate_ms += MsSince(t0);
-    if (terms && terms->count() < params_.estimator.min_correspondences) terms.reset();
+    if (terms && terms->position_count() < params_.estimator.min_correspondences) terms.reset();
     const bool last = !terms || round + 1 == rounds;
     const bool converged = Solve(&s, terms.get(), last, scan_radius, &report);
     if (last || converged) break;
@@ -373,7 +374,7 @@ SolveReport SlidingWindowEstimator::LidarTermsAt(const BodyScan& scan, const map
           s.pose);
   std::vector<PointMatch> matches(scan.points.size());
   std::unique_ptr<LidarTerms> terms = Associate(scan, map, s, &matches);
-  if (terms->count() < params_.estimator.min_correspondences) return report;
+  if (terms->position_count() < params_.estimator.min_correspondences) return report;
   ceres::Problem problem(BorrowingProblemOptions());
   factors::PoseManifold manifold;
   problem.AddParameterBlock(s.pose, kPoseSize, &manifold);

@@ -83,7 +83,7 @@ class SlidingWindowEstimator {
   // The LiDAR terms of `scan` against `map` with the body at `T_world_body`: one association
   // and no solve, so the degeneracy stage can read scans whose poses are given (a recording's
   // reference poses, no IMU). The report's correspondence counts, lidar_used and hessian are
-  // set; lidar_used is false when fewer than estimator.min_correspondences points match.
+  // set; lidar_used is false below estimator.min_correspondences position matches.
   // Needs no initialised window.
   SolveReport LidarTermsAt(const BodyScan& scan, const mapping::VoxelMap& map,
                            const Eigen::Isometry3d& T_world_body) const;

@@ -93,5 +93,23 @@ TEST(PoseDegeneracyTest, TheBaselineHasNoAngleScore) {
   EXPECT_FALSE(r.assessment.s_angle.has_value());
 }
 
+// min_correspondences counts the matches that constrain the position: a scan with fewer
+// point-to-plane and GICP matches is not used, however many angle residuals it has.
+TEST(PoseDegeneracyTest, AngleResidualsDoNotCountAsMatches) {
+  const auto room = mapping::test::RoomPoints(Eigen::Vector3d(8, 6, 3), 200.0, 5);
+  PoseDegeneracy reference(FullMode());
+  const PoseDegeneracyResult r = LastOf(&reference, room, {3.6, 3.2, 1.5}, 5);
+  ASSERT_TRUE(r.assessed);
+  const int position = r.point_to_plane + r.gicp;
+  ASSERT_GT(r.angle, 1);
+  OdometryParams params = FullMode();
+  params.estimator.min_correspondences = position + 1;  // below position + angle
+  PoseDegeneracy strict(params);
+  EXPECT_FALSE(LastOf(&strict, room, {3.6, 3.2, 1.5}, 5).assessed);
+  params.estimator.min_correspondences = position;
+  PoseDegeneracy enough(params);
+  EXPECT_TRUE(LastOf(&enough, room, {3.6, 3.2, 1.5}, 5).assessed);
+}
+
 }  // namespace
 }  // namespace ealio::lio
