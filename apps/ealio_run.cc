@@ -11,16 +11,20 @@
 // stops the run after the message in hand; the run folder is then finished (map.pcd, summary
 // "interrupted") like any other, and further signals during that are ignored.
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -45,7 +49,8 @@ DEFINE_double(duration, -1.0, "seconds to process (default: the config's; 0 = to
 DEFINE_int32(window_size, 0, "sliding-window states (default: the config's)");
 DEFINE_string(frame, "imu", "frame of trajectory.tum: imu, lidar or gt (extrinsics.imu_gt)");
 DEFINE_bool(write_bag, false, "also write the estimate as nav_msgs/Odometry to DIR/odometry.bag");
-DEFINE_bool(progress, true, "show a progress line on stderr");
+DEFINE_string(progress, "auto",
+              "a progress line on stderr: auto (only when stderr is a terminal), true, false");
 DEFINE_double(min_lidar_share, 0.5,
               "share of the scans the LiDAR must constrain; below it the run is degraded (exit 3)");
 
@@ -138,17 +143,59 @@ Args ParseArgs() {
   return a;
 }
 
-void Progress(const ealio::lio::Estimate& e, int scans, double bag_seconds, double wall_s) {
-  if (!FLAGS_progress) return;
-  const double s_deg = e.has_degeneracy ? e.degeneracy.assessment.s_deg : 0.0;
-  std::fprintf(stderr, "\r  scans %6d | data %7.1f s | real-time x%5.1f | s_deg %.3f%s   ", scans,
-               bag_seconds, wall_s > 0 ? bag_seconds / wall_s : 0.0, s_deg,
-               e.has_degeneracy && e.degeneracy.gated ? " gated" : "      ");
-}
+// stderr as a person reads it: the progress line is drawn only on a terminal (in a log file
+// its carriage returns would make one endless line) and is ended before any other line.
+class Terminal {
+ public:
+  // `mode`: "auto" (only on a terminal), "true" or "false"; throws std::invalid_argument.
+  void Init(const std::string& mode) {
+    if (mode != "auto" && mode != "true" && mode != "false") {
+      throw std::invalid_argument("--progress must be auto, true or false, not '" + mode + "'");
+    }
+    progress_ = mode == "true" || (mode == "auto" && ::isatty(STDERR_FILENO));
+  }
+  // The bag's first stamp: warnings then say how far into the bag they are.
+  void SetBagStart(double t) { bag_start_ = t; }
+  void Progress(const ealio::lio::Estimate& e, int scans, double wall_s) {
+    if (!progress_) return;
+    const double bag_seconds = e.time - bag_start_;
+    const double s_deg = e.has_degeneracy ? e.degeneracy.assessment.s_deg : 0.0;
+    std::fprintf(stderr, "\r  scans %6d | data %7.1f s | real-time x%5.1f | s_deg %.3f%s   ", scans,
+                 bag_seconds, wall_s > 0 ? bag_seconds / wall_s : 0.0, s_deg,
+                 e.has_degeneracy && e.degeneracy.gated ? " gated" : "      ");
+    open_ = true;
+  }
+  void Line(const std::string& text) {
+    EndProgress();
+    std::cerr << text << "\n";
+  }
+  void EndProgress() {
+    if (open_) std::fputc('\n', stderr);
+    open_ = false;
+  }
+  // "t=<stamp>: ..." (the odometry's form; the files keep it) as "<seconds into the bag> s: ...".
+  std::string BagTime(const std::string& w) const {
+    if (std::isnan(bag_start_) || w.rfind("t=", 0) != 0) return w;
+    const std::size_t colon = w.find(": ");
+    char* end = nullptr;
+    const double t = std::strtod(w.c_str() + 2, &end);
+    if (colon == std::string::npos || end != w.c_str() + colon) return w;
+    char head[48];
+    std::snprintf(head, sizeof(head), "%.3f s: ", t - bag_start_);
+    return head + w.substr(colon + 2);
+  }
+
+ private:
+  bool progress_ = false;
+  bool open_ = false;
+  double bag_start_ = std::numeric_limits<double>::quiet_NaN();
+};
+
+Terminal g_terminal;
 
 // Prints a warning and counts it in summary.json.
 void Warn(const std::string& w, ealio::lio::RunWriter* writer) {
-  std::cerr << "\nwarning: " << w << "\n";
+  g_terminal.Line("warning: " + g_terminal.BagTime(w));
   writer->CountWarning();
 }
 
@@ -225,7 +272,9 @@ class ImuGapWatch {
     if (last_ && s.time - *last_ > kMaxTrustedGap) {
       std::ostringstream ss;
       ss.precision(15);
-      ss << "t=" << s.time << ": IMU gap of " << s.time - *last_ << " s (over " << kMaxTrustedGap
+      char gap[32];
+      std::snprintf(gap, sizeof(gap), "%.3f", s.time - *last_);
+      ss << "t=" << s.time << ": IMU gap of " << gap << " s (over " << kMaxTrustedGap
          << " s): the restart after it extrapolates the velocity across it; the positions "
          << "after it are not trustworthy";
       note_ = ss.str();
@@ -265,12 +314,12 @@ std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWrit
   LidarUseWatch watch(std::max(1, a.config.odometry.guard.max_lidar_lost_scans));
   odometry->SetCallback([&](const ealio::lio::Estimate& e) {
     writer->Add(e);
-    for (const std::string& w : e.warnings) std::cerr << "\nwarning: " << w << "\n";
+    for (const std::string& w : e.warnings) g_terminal.Line("warning: " + g_terminal.BagTime(w));
     watch.Add(e, writer);
     if (bag_out) bag_out->WriteOdometry("/ealio/odometry", e.state, "world", "imu");
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    Progress(e, writer->scans(), e.time - first_stamp, wall);
+    g_terminal.Progress(e, writer->scans(), wall);
   });
   ealio::io::BagMessage msg;
   size_t reader_warnings = 0;
@@ -282,7 +331,10 @@ std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWrit
   reader_news();
   while (g_signal == 0 && reader.Next(&msg)) {
     reader_news();
-    if (first_stamp < 0.0) first_stamp = msg.stamp;
+    if (first_stamp < 0.0) {
+      first_stamp = msg.stamp;
+      g_terminal.SetBagStart(first_stamp);
+    }
     if (msg.kind == ealio::io::BagMessageKind::kImu) {
       if (!odometry->initialized()) witness->Add(msg.imu);
       gaps->Add(msg.imu, writer);
@@ -293,7 +345,7 @@ std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWrit
     for (const std::string& w : odometry->TakeWarnings()) Warn(w, writer);
   }
   reader_news();
-  if (FLAGS_progress) std::fprintf(stderr, "\n");
+  g_terminal.EndProgress();
   WarnReaderTotals(reader.stats(), writer);
   return g_signal != 0 ? "interrupted" : "completed";
 }
@@ -338,6 +390,7 @@ int main(int argc, char** argv) {
   Args args;
   std::unique_ptr<ealio::lio::Odometry> odometry;
   try {
+    g_terminal.Init(FLAGS_progress);
     args = ParseArgs();
   } catch (const std::exception& e) {
     std::cerr << "ealio_run: " << e.what() << "\n";
@@ -377,11 +430,13 @@ int main(int argc, char** argv) {
     std::cerr << "ealio_run: " << e.what() << "\n";
     return kExitUsageError;
   } catch (const std::exception& e) {
-    std::cerr << "\nealio_run: " << e.what() << "\n";
+    g_terminal.Line(std::string("ealio_run: ") + e.what());
     status = std::string("error: ") + e.what();
     code = kExitInputError;
   }
-  for (const std::string& n : notes) std::cerr << "ealio_run: " << status << ": " << n << "\n";
+  for (const std::string& n : notes) {
+    std::cerr << "ealio_run: " << status << ": " << g_terminal.BagTime(n) << "\n";
+  }
   if (!writer) return code;
   // Whatever happened, keep what the run has: the map, then the summary, which says if the
   // map could not be written.
@@ -399,7 +454,10 @@ int main(int argc, char** argv) {
     std::cerr << "ealio_run: could not write the summary: " << e.what() << "\n";
     code = code ? code : kExitInputError;
   }
-  std::cerr << "ealio_run: " << status << ", " << writer->scans() << " scans -> " << FLAGS_out
-            << "\n";
+  // The error itself was printed when it happened; the last line says what the folder holds.
+  const std::string outcome =
+      status.rfind("error: ", 0) == 0 ? "stopped by the error above" : status;
+  std::cerr << "ealio_run: " << outcome << ", " << writer->OneLineSummary() << " -> " << FLAGS_out
+            << " (trajectory.tum, scans.csv, map.pcd, summary.json)\n";
   return code;
 }

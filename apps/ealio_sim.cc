@@ -2,6 +2,8 @@
 // ground_truth.tum, meta.yaml).
 //   ealio_sim --scene garden --sensor avia --duration 120 --seed 1 --out runs/garden
 //   ealio_sim --suite default --sequence long_tunnel --out runs/long_tunnel
+#include <unistd.h>
+
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -28,7 +30,10 @@ DEFINE_string(out, "", "output directory (created)");
 
 namespace {
 
+// A bar only on a terminal: in a log file its carriage returns would make one endless line.
 void Progress(double fraction) {
+  static const bool terminal = ::isatty(STDERR_FILENO);
+  if (!terminal) return;
   const int width = 40;
   const int filled = static_cast<int>(fraction * width + 0.5);
   std::fprintf(stderr, "\r[%s%s] %3d%%", std::string(filled, '#').c_str(),

@@ -2,31 +2,38 @@
 # /livox/imu in g). 360 x 59 degree field of view. No ground truth.
 # The topics, input.imu_acc_unit and extrinsics.imu_lidar are required; every other key
 # is optional (a missing key keeps the default shown). An unknown key is an error.
-name: mid360
+name: mid360                     # a label for reports (summary.json)
 
 input:
   lidar_topic: /livox/lidar      # the LiDAR topic
   lidar_format: livox            # livox (livox_ros_driver/CustomMsg) | pointcloud2
-  point_time: auto               # PointCloud2 only: auto | velodyne | ouster | hesai | livox | none
+  point_time: auto               # PointCloud2 only: auto | velodyne | ouster | hesai | livox | custom | none
+                                 # (README, "Per-point time in PointCloud2")
+  point_time_field: ""           # custom only: the per-point time field's name
+  point_time_scale: 1.0          # custom only: the field's value times this is seconds
+  point_time_absolute: false     # custom only: true: absolute time; false: after header.stamp
   imu_topic: /livox/imu          # the IMU the extrinsic below refers to
-  imu_acc_unit: g                # g (BMI088 in the Avia) | m/s2
+  imu_acc_unit: g                # g (the Mid-360's ICM40609 reports g) | m/s2 (or m/s^2)
   gt_topic: ""                   # geometry_msgs/PoseStamped ground truth, for evaluation only
   start: 0.0                     # s after the bag's first message
   duration: 0.0                  # s to process; 0 = to the end
+  lidar_time_offset: 0.0         # s added to the LiDAR's times to put them on the IMU's clock
+                                 # (FAST-LIO's time_offset_lidar_to_imu)
 
 extrinsics:
   imu_lidar:                     # T_imu_lidar: the LiDAR's pose in the IMU frame
-    translation: [-0.011, -0.02329, 0.04412]
-    rotation: [0.0, 0.0, 0.0, 1.0]   # quaternion x y z w
+    translation: [-0.011, -0.02329, 0.04412] # m, the LiDAR's origin in the IMU frame
+    rotation: [0.0, 0.0, 0.0, 1.0]   # quaternion x y z w, or a row-major 3x3 matrix (9 numbers)
   imu_gt:                        # T_imu_gt: the ground-truth frame in the IMU frame
-    translation: [0.0, 0.0, 0.0]
-    rotation: [0.0, 0.0, 0.0, 1.0]
+    translation: [0.0, 0.0, 0.0] # m
+    rotation: [0.0, 0.0, 0.0, 1.0] # quaternion x y z w, or a row-major 3x3 matrix
 
 # The estimator's accelerometer noise is 25x the datasheet: it must also cover what the
 # model leaves out (the unknown initial bias, linearisation, undistortion); with the
 # datasheet value the IMU outweighs the LiDAR and the map drags along with a velocity
 # error (measured on the demo recordings, docs/results.md).
-imu:                             # continuous-time noise densities (BMI088)
+imu:                             # continuous-time noise densities: the Avia's BMI088 figures
+                                 # (the Mid-360's IMU is an ICM40609; no Mid-360 was measured)
   acc_noise: 0.05                # m/s^2/sqrt(Hz): 25x datasheet (2.0e-3), see above
   gyro_noise: 3.0e-4             # rad/s/sqrt(Hz)
   acc_bias_walk: 5.0e-5          # m/s^3/sqrt(Hz)
@@ -55,16 +62,16 @@ preprocess:
 
 normals:                         # multi-radius normals for the angle residual
   radii: [0.5, 1.0]              # m
-  min_neighbors: 6
+  min_neighbors: 6               # points a radius needs for a normal
   max_angle_deg: 10.0            # the radii's normals must agree within this
-  min_planarity: 0.9
+  min_planarity: 0.9             # 1 - l_min / l_mid of every radius's points, 0..1: flat enough
 
 map:
   voxel_size: 0.5                # m
   capacity: 200000               # voxels held at most (LRU eviction beyond)
   num_buckets: 4194304           # hash buckets; a collision replaces the old voxel
-  max_points_per_voxel: 20
-  min_points_for_covariance: 6
+  max_points_per_voxel: 20       # points a voxel keeps; a full voxel no longer changes
+  min_points_for_covariance: 6   # points before a voxel has a plane and a covariance
 
 correspondence:
   gicp_rule: first_valid         # first_valid | nearest_mean
@@ -79,29 +86,29 @@ estimator:
   outer_iterations: 3            # association + solve rounds per scan at most
   reassociation_distance: 0.02   # m; a point that moved less keeps its targets next round
   solver_iterations: 4           # Levenberg-Marquardt iterations per round
-  use_gicp: true
-  use_point_to_plane: true
+  use_gicp: true                 # GICP residuals to the voxels' means
+  use_point_to_plane: true       # point-to-plane residuals to k-NN plane fits
   gicp_epsilon: 1.0e-6           # m^2
-  gicp_weight: 1.0
+  gicp_weight: 1.0               # scale of the GICP residuals (their covariances set the rest)
   gicp_along_normal_planarity: 0.0 # a GICP target voxel at least this planar constrains along
                                  # its normal only (a voxel mean is no correspondence along its
                                  # plane); above 1: full GICP information everywhere
   point_to_plane_weight: 20.0    # 1/sigma
   angle_type: paper              # paper (1 - u.d2, eq. 3) | cross (u x d2)
-  angle_weight: 20.0
+  angle_weight: 20.0             # 1/sigma of the angle residual (unitless, 1 - cos)
   gicp_loss: {type: none, scale: 1.0}            # none | huber | cauchy
-  point_to_plane_loss: {type: none, scale: 1.0}
-  angle_loss: {type: none, scale: 1.0}
+  point_to_plane_loss: {type: none, scale: 1.0} # none | huber | cauchy; scale in m
+  angle_loss: {type: none, scale: 1.0} # none | huber | cauchy; scale in the residual's units
   max_point_to_plane_distance: 0.5 # m
   max_gicp_distance: 1.0         # m
   max_normal_angle_deg: 30.0     # scan vs map normal for an angle residual
   min_correspondences: 50        # point-to-plane + GICP matches (not angle) a scan needs
-  init_position_sigma: 1.0e-3
-  init_attitude_sigma: 1.0e-2
-  init_yaw_sigma: 1.0e-3
-  init_velocity_sigma: 0.05
-  init_acc_bias_sigma: 0.1
-  init_gyro_bias_sigma: 5.0e-3
+  init_position_sigma: 1.0e-3    # m, the first state's prior
+  init_attitude_sigma: 1.0e-2    # rad, roll and pitch (from the still start's gravity)
+  init_yaw_sigma: 1.0e-3         # rad; the yaw is a gauge freedom, fixed at 0
+  init_velocity_sigma: 0.05      # m/s (the still start: at rest)
+  init_acc_bias_sigma: 0.1       # m/s^2
+  init_gyro_bias_sigma: 5.0e-3   # rad/s (around the still start's mean rate)
   estimate_gravity: true         # estimate the world gravity's tilt (a still start puts a
                                  # horizontal accelerometer bias into the vertical)
   gravity_tilt_sigma: 0.02       # rad, its prior at the still start's vertical
@@ -124,20 +131,20 @@ zero_velocity:                   # zero-velocity updates while the IMU shows the
 degeneracy:                      # the paper's eqs. (10)-(15)
   alpha: 0.5                     # rotation vs translation in s_struct
   gamma: 0.7                     # s_struct vs s_angle in s_deg
-  epsilon: 1.0e-6
+  epsilon: 1.0e-6                # eq. (10): floor of lambda_min, in the units of H
   score_mapping: log             # log (default) | observability (eq. 11 turned over) | literal
-  log_decades: 2.0
+  log_decades: 2.0               # log mapping: decades of kappa per factor of 1/e
   hessian_point_to_plane: true   # residuals whose J^T J forms H
-  hessian_angle: true
-  hessian_gicp: false
-  hessian_apply_loss: true
+  hessian_angle: true            # the angle residuals (paper: yes)
+  hessian_gicp: false            # the GICP residuals (paper: no)
+  hessian_apply_loss: true       # J reweighted by the robust loss, as the solver saw it
 
 map_update:                      # the degeneracy-guided voxel update (mode full)
   tau_global: 0.56               # s_deg below this: the scan does not enter the map (both
                                  # blocks at kappa 100, see degeneracy/map_update_policy.h)
   beta: 0.8                      # q_v <- beta q_v + (1 - beta) s_deg
-  protect_confidence: 0.80
-  protect_margin: 0.10
+  protect_confidence: 0.80       # a voxel with q_v at least this is protected ...
+  protect_margin: 0.10           # ... from scans whose s_deg is more than this below q_v
   max_consecutive_gated: 10      # then one scan is inserted anyway (0: never)
   policy: unmapped               # paper (s_deg < tau_global gates the scan) | uncertainty
                                  # (gates where the pose's standard deviation, translation or
@@ -155,7 +162,7 @@ map_update:                      # the degeneracy-guided voxel update (mode full
 guard:                           # divergence guard: a state out of these bounds is not kept;
                                  # the map is cleared and odometry restarts from the last
                                  # trusted state (reported in scans.csv and summary.json)
-  enabled: true
+  enabled: true                  # false: every solve is kept
   max_speed: 30.0                # m/s
   max_acc_bias: 1.0              # m/s^2
   max_gyro_bias: 0.2             # rad/s

@@ -150,6 +150,15 @@ struct BagReader::Impl {
       case MessageType::kOdometry:
         break;
     }
+    if (msg->kind == BagMessageKind::kLidar && params.lidar_time_offset != 0.0) {
+      ShiftTimes(params.lidar_time_offset, &msg->scan);
+    }
+  }
+
+  static void ShiftTimes(double offset, LidarScan* scan) {
+    scan->time_begin += offset;
+    scan->time_end += offset;
+    for (LidarPoint& p : scan->points) p.time += offset;
   }
 
   // Judges a decoded message's times against its neighbours; false to drop it.

@@ -26,6 +26,10 @@ struct BagReaderParams {
   std::string gt_topic;                  // geometry_msgs/PoseStamped; empty: none
   double start = 0.0;                    // seconds after the bag's first message
   double duration = 0.0;                 // <= 0: to the end
+  // s, added to every LiDAR time (the scan's and its points') to put it on the IMU's clock:
+  // FAST-LIO's time_offset_lidar_to_imu. The window (start, duration) and the stamp checks
+  // read the bag's own times.
+  double lidar_time_offset = 0.0;
 };
 
 enum class BagMessageKind { kImu, kLidar, kPose };

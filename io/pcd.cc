@@ -46,6 +46,21 @@ void CheckPcdHeader(const std::string& path) {
                 "PCD '" + path + "' has no valid header (FIELDS x y z, POINTS, DATA)");
 }
 
+// PCL prints its own lines (a bad file; "no data" for an empty map, which is still written):
+// while one of these is alive it prints nothing, so the error thrown here is the one message.
+class QuietPcl {
+ public:
+  QuietPcl() : level_(pcl::console::getVerbosityLevel()) {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  }
+  ~QuietPcl() { pcl::console::setVerbosityLevel(level_); }
+  QuietPcl(const QuietPcl&) = delete;
+  QuietPcl& operator=(const QuietPcl&) = delete;
+
+ private:
+  pcl::console::VERBOSITY_LEVEL level_;
+};
+
 // x y z intensity as float32 and time as float64, packed: 24 bytes a point.
 pcl::PCLPointCloud2 CloudWithTime(const std::vector<PcdPoint>& points) {
   pcl::PCLPointCloud2 blob;
@@ -100,6 +115,7 @@ void WritePcd(const std::string& path, const std::vector<PcdPoint>& points, bool
   if (with_time && !points.empty()) {
     int rc = -1;
     try {
+      const QuietPcl quiet;
       rc = pcl::PCDWriter().writeBinary(path, CloudWithTime(points));
     } catch (const std::exception& e) {
       throw IoError(IoErrorCode::kWriteFailed, "cannot write PCD '" + path + "': " + e.what());
@@ -122,6 +138,7 @@ void WritePcd(const std::string& path, const std::vector<PcdPoint>& points, bool
   int rc = -1;
   try {
     // PCL refuses an empty cloud; an empty map is still a valid (header-only) file.
+    const QuietPcl quiet;
     rc = cloud.empty() ? pcl::PCDWriter().writeASCII(path, cloud)
                        : pcl::io::savePCDFileBinary(path, cloud);
   } catch (const std::exception& e) {
@@ -143,16 +160,12 @@ std::vector<PcdPoint> ReadPcd(const std::string& path) {
   CheckPcdHeader(path);
   pcl::PCLPointCloud2 blob;
   int rc = -1;
-  // PCL prints its own line on a bad file; the error thrown here is the one message.
-  const pcl::console::VERBOSITY_LEVEL verbosity = pcl::console::getVerbosityLevel();
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   try {
+    const QuietPcl quiet;
     rc = pcl::PCDReader().read(path, blob);
   } catch (const std::exception& e) {
-    pcl::console::setVerbosityLevel(verbosity);
     throw IoError(IoErrorCode::kBadFormat, "PCD '" + path + "' does not parse: " + e.what());
   }
-  pcl::console::setVerbosityLevel(verbosity);
   if (rc != 0) {
     throw IoError(IoErrorCode::kBadFormat,
                   "PCD '" + path + "' does not parse (truncated or corrupt data)");

@@ -134,6 +134,29 @@ bool ResolveConvention(const RawCloud& cloud, TimeConvention c, const std::strin
   return false;
 }
 
+// "x, y, z, intensity, t": the cloud's field names, for messages about a missing one.
+std::string FieldNames(const RawCloud& cloud) {
+  std::string names;
+  for (const CloudField& f : cloud.fields) names += (names.empty() ? "" : ", ") + f.name;
+  return names.empty() ? "none" : names;
+}
+
+// The field a fixed convention reads ("time", "t", ...).
+const char* ConventionField(TimeConvention c) {
+  switch (c) {
+    case TimeConvention::kVelodyne:
+      return "time";
+    case TimeConvention::kOuster:
+      return "t";
+    case TimeConvention::kHesai:
+      return "timestamp";
+    case TimeConvention::kLivox:
+      return "offset_time";
+    default:
+      return "";
+  }
+}
+
 TimeSpec ResolveTime(const RawCloud& cloud, const CloudDecodeParams& params,
                      const std::string& what) {
   TimeSpec spec;
@@ -144,7 +167,8 @@ TimeSpec ResolveTime(const RawCloud& cloud, const CloudDecodeParams& params,
       const CloudField* f = FindField(cloud, params.time_field);
       if (!f) {
         throw IoError(IoErrorCode::kBadMessage,
-                      what + ": configured time field '" + params.time_field + "' is absent");
+                      what + ": configured time field '" + params.time_field +
+                          "' is absent; the cloud's fields: " + FieldNames(cloud));
       }
       return TimeSpec{MakeReader(cloud, *f, what), f->name, params.time_scale,
                       params.time_absolute};
@@ -157,8 +181,12 @@ TimeSpec ResolveTime(const RawCloud& cloud, const CloudDecodeParams& params,
       return spec;
     default:
       if (!ResolveConvention(cloud, params.time, what, &spec)) {
-        throw IoError(IoErrorCode::kBadMessage,
-                      what + ": the configured time convention's field is absent");
+        throw IoError(IoErrorCode::kBadMessage, what + ": input.point_time wants the field '" +
+                                                    ConventionField(params.time) +
+                                                    "', which the cloud does not have; its " +
+                                                    "fields: " + FieldNames(cloud) +
+                                                    " (input.point_time: auto finds any "
+                                                    "known one)");
       }
       return spec;
   }

@@ -6,19 +6,33 @@
 namespace ealio::lio {
 namespace {
 
-// A transform as `translation: [x, y, z]` and `rotation: [qx, qy, qz, qw]` under `key`.
+// A rotation given as [qx, qy, qz, qw] or as a row-major 3x3 matrix (FAST-LIO's and iG-LIO's
+// `extrinsic_R`), checked to be a rotation to the file's printed precision.
+Eigen::Matrix3d RotationFrom(const std::vector<double>& v, const std::string& what) {
+  if (v.size() == 4) {
+    const Eigen::Quaterniond q(v[3], v[0], v[1], v[2]);
+    if (std::abs(q.norm() - 1.0) > 1e-3) throw ConfigError(what + " is not a unit quaternion");
+    return q.normalized().toRotationMatrix();
+  }
+  if (v.size() == 9) {
+    const Eigen::Matrix3d R =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data());
+    if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3 || R.determinant() < 0) {
+      throw ConfigError(what + " is not a rotation matrix (orthonormal, determinant +1)");
+    }
+    // The nearest rotation, so that a matrix printed to 4-6 digits composes exactly.
+    return Eigen::Quaterniond(R).normalized().toRotationMatrix();
+  }
+  throw ConfigError(what + " must be [qx, qy, qz, qw] or a row-major 3x3 matrix (9 numbers)");
+}
+
+// A transform as `translation: [x, y, z]` and `rotation` (see RotationFrom) under `key`.
 void ReadTransform(YamlReader& r, const std::string& key, Eigen::Isometry3d* T) {
   Eigen::Vector3d t = T->translation();
   std::vector<double> q;
   r.Read(key + ".translation", &t);
   if (r.Read(key + ".rotation", &q)) {
-    if (q.size() != 4)
-      throw ConfigError(r.name() + ": key '" + key + ".rotation' must be [qx, qy, qz, qw]");
-    const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
-    if (std::abs(quat.norm() - 1.0) > 1e-3) {
-      throw ConfigError(r.name() + ": key '" + key + ".rotation' is not a unit quaternion");
-    }
-    T->linear() = quat.normalized().toRotationMatrix();
+    T->linear() = RotationFrom(q, r.name() + ": key '" + key + ".rotation'");
   }
   T->translation() = t;
 }
@@ -39,25 +53,30 @@ void ReadInput(YamlReader& r, io::BagReaderParams* in) {
         format == "livox" ? io::LidarFormat::kLivoxCustom : io::LidarFormat::kPointCloud2;
   }
   std::string time;
-  if (r.ReadChoice("input.point_time", {"auto", "velodyne", "ouster", "hesai", "livox", "none"},
-                   &time)) {
+  if (r.ReadChoice("input.point_time",
+                   {"auto", "velodyne", "ouster", "hesai", "livox", "custom", "none"}, &time)) {
     using io::TimeConvention;
     const TimeConvention conv[] = {TimeConvention::kAuto,   TimeConvention::kVelodyne,
                                    TimeConvention::kOuster, TimeConvention::kHesai,
-                                   TimeConvention::kLivox,  TimeConvention::kNone};
-    const char* names[] = {"auto", "velodyne", "ouster", "hesai", "livox", "none"};
-    for (int i = 0; i < 6; ++i) {
+                                   TimeConvention::kLivox,  TimeConvention::kCustom,
+                                   TimeConvention::kNone};
+    const char* names[] = {"auto", "velodyne", "ouster", "hesai", "livox", "custom", "none"};
+    for (int i = 0; i < 7; ++i) {
       if (time == names[i]) in->cloud.time = conv[i];
     }
   }
+  r.Read("input.point_time_field", &in->cloud.time_field);
+  r.Read("input.point_time_scale", &in->cloud.time_scale);
+  r.Read("input.point_time_absolute", &in->cloud.time_absolute);
   r.Read("input.imu_topic", &in->imu_topic);
   std::string unit;
-  if (r.ReadChoice("input.imu_acc_unit", {"g", "m/s2"}, &unit)) {
+  if (r.ReadChoice("input.imu_acc_unit", {"g", "m/s2", "m/s^2"}, &unit)) {
     in->imu_acc_scale = unit == "g" ? io::kStandardGravity : 1.0;
   }
   r.Read("input.gt_topic", &in->gt_topic);
   r.Read("input.start", &in->start);
   r.Read("input.duration", &in->duration);
+  r.Read("input.lidar_time_offset", &in->lidar_time_offset);
 }
 
 void ReadImu(YamlReader& r, OdometryParams* p) {
@@ -250,6 +269,11 @@ void CheckInputAndImuRanges(const RangeCheck& k, const Config& c) {
   k.NotEmpty("input.lidar_topic", c.input.lidar_topic);
   k.NotEmpty("input.imu_topic", c.input.imu_topic);
   k.NonNegative("input.start", c.input.start);
+  k.Within("input.lidar_time_offset", c.input.lidar_time_offset, -1.0, 1.0);
+  k.Positive("input.point_time_scale", c.input.cloud.time_scale);
+  if (c.input.cloud.time == io::TimeConvention::kCustom) {
+    k.NotEmpty("input.point_time_field", c.input.cloud.time_field);
+  }
   const OdometryParams& p = c.odometry;
   k.Positive("imu.acc_noise", p.imu.acc_noise);
   k.Positive("imu.gyro_noise", p.imu.gyro_noise);

@@ -211,6 +211,14 @@ void RunWriter::Add(const Estimate& e) {
   }
 }
 
+std::string RunWriter::OneLineSummary() const {
+  std::ostringstream ss;
+  ss << totals_.size() << " scans (" << gated_ << " gated, " << forced_ << " forced, " << imu_only_
+     << " IMU-only, " << resets_.size() << (resets_.size() == 1 ? " restart" : " restarts") << ")";
+  if (!totals_.empty()) ss << ", " << Fixed(Percentile(totals_, 0.5), 1) << " ms a scan (median)";
+  return ss.str();
+}
+
 void RunWriter::WriteSummary(const std::string& status, const std::vector<std::string>& notes) {
   const double n = std::max<size_t>(1, totals_.size());
   const double duration = last_time_ - first_time_;

@@ -61,6 +61,10 @@ class RunWriter {
 
   int scans() const { return static_cast<int>(totals_.size()); }
   int imu_only_scans() const { return imu_only_; }
+  // The run in one line for the terminal: scans, gated and forced ones, IMU-only ones,
+  // restarts, the median time per scan and the files written, e.g.
+  // "1500 scans (12 gated, 1 forced, 0 IMU-only, 0 restarts), 9.8 ms a scan (median)".
+  std::string OneLineSummary() const;
   const std::string& dir() const { return dir_; }
 
   static std::string CsvHeader();

@@ -56,6 +56,23 @@ TEST(EalioRun, WritesTheRunFolder) {
   fs::remove_all(out);
 }
 
+// Into a log (stderr not a terminal, as here) the progress line is not drawn: no carriage
+// returns, no blank lines, and a last line that says what the run did and where it went.
+TEST(EalioRun, ALogGetsLinesNotAProgressLine) {
+  const std::string out = TempDir("log");
+  const auto& seq = lio::testing::ShortDemoSequence();
+  const CommandResult r = RunApp("--bag " + seq.output.bag + " --config " + Config() + " --out " +
+                                 out);  // --progress left at its default
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("\n\n"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.rfind("ealio_run: completed, ", 0), 0u) << r.output;
+  EXPECT_NE(r.output.find(" gated, "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" ms a scan (median) -> " + out + " (trajectory.tum"), std::string::npos)
+      << r.output;
+  fs::remove_all(out);
+}
+
 TEST(EalioRun, MissingBagIsAClearError) {
   const std::string out = TempDir("missing");
   const CommandResult r = RunApp("--bag /nonexistent.bag --config " + Config() + " --out " + out);
@@ -126,7 +143,7 @@ TEST(EalioRun, ARunWithoutScansFailsAndSaysWhy) {
 // not silently the defaults.
 TEST(EalioRun, BadWindowFlagsAreUsageErrors) {
   for (const char* args : {"--start nan", "--start inf", "--duration -1", "--duration nan",
-                           "--window_size -3", "--window_size 0"}) {
+                           "--window_size -3", "--window_size 0", "--progress=sometimes"}) {
     std::string out;
     const CommandResult r = RunShortDemo("badflag", args, &out);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
@@ -234,6 +251,8 @@ TEST(EalioRun, AnImuGapOfMinutesDegradesTheRun) {
                                  out + "/run --progress=false");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("not trustworthy"), std::string::npos) << r.output;
+  // The terminal gives times into the bag, not epoch stamps (the files keep those).
+  EXPECT_EQ(r.output.find("warning: t=1"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("the LiDAR constrained"), std::string::npos) << r.output;
   EXPECT_NE(ReadText(out + "/run/summary.json").find("\"status\": \"degraded\""),
             std::string::npos);

@@ -166,6 +166,33 @@ TEST_P(BagRoundTrip, WindowSelectsByTime) {
   EXPECT_EQ(n, 11);  // samples 20 .. 30 (0.100 s .. 0.150 s)
 }
 
+// input.lidar_time_offset moves every LiDAR time (scan and points) onto the IMU's clock and
+// leaves the IMU alone.
+TEST_P(BagRoundTrip, LidarTimeOffsetShiftsTheScansOnly) {
+  const std::string path = TempPath("offset.bag");
+  WriteAll(path, GetParam());
+  BagReaderParams params;
+  params.imu_acc_scale = kStandardGravity;
+  params.lidar_time_offset = -0.0125;
+  BagReader reader(path, params);
+  BagMessage msg;
+  int imu = 0, scans = 0;
+  while (reader.Next(&msg)) {
+    if (msg.kind == BagMessageKind::kImu) {
+      EXPECT_NEAR(msg.imu.time, kT0 + 0.005 * imu++, 1e-6);
+    } else if (msg.kind == BagMessageKind::kLidar) {
+      LidarScan want = MakeScan(kT0 + 0.1 * scans, 50 + scans);
+      want.time_begin -= 0.0125;
+      want.time_end -= 0.0125;
+      for (LidarPoint& p : want.points) p.time -= 0.0125;
+      ExpectScanEq(want, msg.scan, true);
+      ++scans;
+    }
+  }
+  EXPECT_EQ(imu, 60);
+  EXPECT_EQ(scans, 3);
+}
+
 INSTANTIATE_TEST_SUITE_P(Compression, BagRoundTrip,
                          ::testing::Values(BagCompression::kNone, BagCompression::kBz2,
                                            BagCompression::kLz4));

@@ -124,6 +124,21 @@ TEST(PointCloud, TimeFieldsInTheWrongUnitOrTypeAreBadMessages) {
             4u);
 }
 
+// A convention set for the wrong driver names the field it wanted and the fields there are.
+TEST(PointCloud, AMissingConventionFieldNamesWhatTheCloudHas) {
+  const float velodyne[4] = {0.0f, 0.025f, 0.05f, 0.075f};
+  CloudDecodeParams ouster;
+  ouster.time = TimeConvention::kOuster;
+  try {
+    DecodeCloud(MakeCloud("time", FieldType::kFloat32, velodyne, 32), ouster, "cloud 3", nullptr);
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("wants the field 't'"), std::string::npos) << what;
+    EXPECT_NE(what.find("x, y, z, intensity, time"), std::string::npos) << what;
+  }
+}
+
 TEST(PointCloud, BadLayoutsThrow) {
   const float t[4] = {0, 0, 0, 0};
   RawCloud c = MakeCloud("time", FieldType::kFloat32, t, 32);

@@ -45,6 +45,28 @@ TEST(Config, EveryShippedConfigLoads) {
   EXPECT_GE(loaded, 1);
 }
 
+// Every key of every shipped config says what it is: a comment on its line (the config is
+// the documentation a user edits). Sections (a key with nothing after it) are exempt.
+TEST(Config, EveryShippedKeyIsCommented) {
+  for (const auto& entry : std::filesystem::directory_iterator(ConfigDir())) {
+    if (entry.path().extension() != ".yaml") continue;
+    std::ifstream in(entry.path());
+    int line_no = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++line_no;
+      const size_t first = line.find_first_not_of(' ');
+      if (first == std::string::npos || line[first] == '#' || line[first] == '-') continue;
+      const size_t colon = line.find(':');
+      if (colon == std::string::npos) continue;
+      const size_t value = line.find_first_not_of(' ', colon + 1);
+      if (value == std::string::npos || line[value] == '#') continue;  // a section
+      EXPECT_NE(line.find(" # ", colon), std::string::npos)
+          << entry.path().filename().string() << ":" << line_no << ": '" << line
+          << "' has no comment";
+    }
+  }
+}
+
 TEST(Config, SimAviaValues) {
   const Config c = LoadConfig(ConfigDir() + "/sim_avia.yaml");
   EXPECT_EQ(c.input.lidar_topic, "/livox/lidar");
@@ -70,6 +92,44 @@ void ExpectError(const std::string& yaml, const std::string& needle) {
   }
 }
 
+// FAST-LIO and iG-LIO users write 3x3 matrices and m/s^2; both are accepted.
+TEST(Config, RotationsAsMatricesAndUnitsAsWritten) {
+  const std::string t = "translation: [0.1, 0.2, 0.3]";
+  const Config q = ParseConfig(
+      "input: {lidar_topic: /l, imu_topic: /i, imu_acc_unit: m/s^2}\n"
+      "extrinsics:\n  imu_lidar: {" +
+          t + ", rotation: [0, 0, 0.7071068, 0.7071068]}\n",
+      "q.yaml");
+  const Config m = ParseConfig(
+      "input: {lidar_topic: /l, imu_topic: /i, imu_acc_unit: m/s2}\n"
+      "extrinsics:\n  imu_lidar: {" +
+          t + ", rotation: [0, -1, 0, 1, 0, 0, 0, 0, 1]}\n",
+      "m.yaml");
+  EXPECT_DOUBLE_EQ(q.input.imu_acc_scale, 1.0);
+  EXPECT_DOUBLE_EQ(m.input.imu_acc_scale, 1.0);
+  EXPECT_LT((q.odometry.T_imu_lidar.matrix() - m.odometry.T_imu_lidar.matrix()).norm(), 1e-6);
+  EXPECT_NEAR(m.odometry.T_imu_lidar.linear()(1, 0), 1.0, 1e-12);  // row-major
+  ExpectError("extrinsics:\n  imu_lidar:\n    rotation: [1, 0, 0, 0, 1, 0, 0, 0, 2]\n",
+              "not a rotation matrix");
+  ExpectError("extrinsics:\n  imu_lidar:\n    rotation: [1, 0, 0, 0, 1, 0, 0, 0, -1]\n",
+              "not a rotation matrix");  // a reflection
+}
+
+// A driver with its own per-point time field: input.point_time custom, its field and scale.
+TEST(Config, CustomPointTimeNeedsItsField) {
+  const Config c = ParseConfig(
+      "input: {lidar_topic: /l, imu_topic: /i, imu_acc_unit: g, point_time: custom,\n"
+      "        point_time_field: stamp_us, point_time_scale: 1.0e-6}\n"
+      "extrinsics:\n  imu_lidar: {translation: [0, 0, 0], rotation: [0, 0, 0, 1]}\n",
+      "c.yaml");
+  EXPECT_EQ(c.input.cloud.time, io::TimeConvention::kCustom);
+  EXPECT_EQ(c.input.cloud.time_field, "stamp_us");
+  EXPECT_DOUBLE_EQ(c.input.cloud.time_scale, 1e-6);
+  EXPECT_FALSE(c.input.cloud.time_absolute);
+  ExpectError(SimAviaWith("input", "point_time", "custom"), "input.point_time_field");
+  ExpectError(SimAviaWith("input", "point_time_scale", "0"), "input.point_time_scale");
+}
+
 TEST(Config, BadInputNamesTheKeyAndFile) {
   ExpectError("estimator:\n  windw_size: 3\n", "estimator.windw_size");
   ExpectError("estimator:\n  window_size: three\n", "estimator.window_size");
@@ -88,11 +148,12 @@ TEST(Config, OutOfRangeValuesNameTheKeyAndFile) {
     const char* key;
     const char* value;
   };
-  for (const Case& c : {Case{"preprocess", "voxel_size", "-0.5"}, Case{"imu", "gravity", "0"},
-                        Case{"imu", "acc_noise", "-1.0"}, Case{"degeneracy", "alpha", "2.0"},
-                        Case{"estimator", "solver_iterations", "0"},
-                        Case{"estimator", "window_size", "-3"}, Case{"map", "capacity", "1"},
-                        Case{"guard", "max_speed", "0"}, Case{"input", "lidar_topic", "\"\""}}) {
+  for (const Case& c :
+       {Case{"preprocess", "voxel_size", "-0.5"}, Case{"imu", "gravity", "0"},
+        Case{"imu", "acc_noise", "-1.0"}, Case{"degeneracy", "alpha", "2.0"},
+        Case{"estimator", "solver_iterations", "0"}, Case{"estimator", "window_size", "-3"},
+        Case{"map", "capacity", "1"}, Case{"guard", "max_speed", "0"},
+        Case{"input", "lidar_topic", "\"\""}, Case{"input", "lidar_time_offset", "1.5"}}) {
     const std::string key = std::string(c.section) + "." + c.key;
     ExpectError(SimAviaWith(c.section, c.key, c.value), "key '" + key + "'");
   }
