@@ -40,6 +40,10 @@ int main(int argc, char** argv) {
         }
         std::printf("\n");
       }
+      if (!t.fields.empty()) {
+        std::printf("    fields: %s\n    input.point_time auto reads: %s\n", t.fields.c_str(),
+                    t.auto_point_time.c_str());
+      }
     }
   } catch (const ealio::io::IoError& e) {
     std::fprintf(stderr, "ealio_bag_info: %s: %s\n", ealio::io::ToString(e.code()), e.what());

@@ -21,6 +21,48 @@ void AddScan(const LidarScan& scan, bool has_time, TopicInfo* t) {
   if (!has_time) ++t->scans_without_point_time;
 }
 
+const char* TypeName(FieldType type) {
+  switch (type) {
+    case FieldType::kInt8:
+      return "int8";
+    case FieldType::kUint8:
+      return "uint8";
+    case FieldType::kInt16:
+      return "int16";
+    case FieldType::kUint16:
+      return "uint16";
+    case FieldType::kInt32:
+      return "int32";
+    case FieldType::kUint32:
+      return "uint32";
+    case FieldType::kFloat32:
+      return "float32";
+    case FieldType::kFloat64:
+      return "float64";
+  }
+  return "unknown";
+}
+
+std::string FieldList(const RawCloud& cloud) {
+  std::string out;
+  for (const CloudField& f : cloud.fields) {
+    out += (out.empty() ? "" : " ") + f.name + ":" + TypeName(f.type);
+    if (f.count != 1) out += "x" + std::to_string(f.count);
+  }
+  return out;
+}
+
+// The input.point_time value whose field `auto` read (CloudDecodeStats::time_field).
+std::string AutoPointTime(const std::string& field) {
+  if (field.empty()) return "none";
+  const std::pair<const char*, const char*> names[] = {
+      {"time", "velodyne"}, {"t", "ouster"}, {"timestamp", "hesai"}, {"offset_time", "livox"}};
+  for (const auto& [f, name] : names) {
+    if (field == f) return std::string(name) + " (" + field + ")";
+  }
+  return field;
+}
+
 }  // namespace
 
 BagInfo ReadBagInfo(const std::string& path) {
@@ -51,7 +93,12 @@ BagInfo ReadBagInfo(const std::string& path) {
     } else if (ti.type == DataTypeName(MessageType::kPointCloud2)) {
       ti.lidar = true;
       CloudDecodeStats stats;
-      const LidarScan scan = DecodeCloud(DecodePointCloud2(msg.data, what), {}, what, &stats);
+      const RawCloud cloud = DecodePointCloud2(msg.data, what);
+      const LidarScan scan = DecodeCloud(cloud, {}, what, &stats);
+      if (ti.count == 1) {
+        ti.fields = FieldList(cloud);
+        ti.auto_point_time = AutoPointTime(stats.time_field);
+      }
       AddScan(scan, stats.has_point_time, &ti);
     }
   }

@@ -22,6 +22,11 @@ struct TopicInfo {
   double span_min = 0.0;  // per-point time span within a scan, seconds
   double span_max = 0.0;
   std::uint64_t scans_without_point_time = 0;
+  // PointCloud2 only, from its first message: "x:float32 y:float32 ... t:uint32", and the
+  // input.point_time that `auto` resolves to with the field it reads ("ouster (t)"), or
+  // "none" when the cloud has no known time field.
+  std::string fields;
+  std::string auto_point_time;
 };
 
 struct BagInfo {

@@ -48,6 +48,30 @@ void WriteStops(std::ostream& f, const Trajectory& trajectory) {
   }
 }
 
+// The shipped config whose topics and extrinsic are this pair's, or "" when none is.
+std::string ShippedConfig(const LidarMount& lidar, const ImuMount& imu) {
+  if (imu.topic != "/livox/imu") return "";
+  if (lidar.model.name == "avia") return "config/sim_avia.yaml";
+  if (lidar.model.name == "mid360") return "config/mid360.yaml";
+  return "";
+}
+
+// T_imu_lidar for every LiDAR and IMU of the rig, what a config's extrinsics.imu_lidar takes,
+// so nobody composes T_body_imu^-1 T_body_lidar by hand.
+void WritePairs(std::ostream& f, const Rig& rig) {
+  f << "pairs:                 # extrinsics.imu_lidar of a config for each LiDAR and IMU\n";
+  for (const LidarMount& l : rig.lidars) {
+    for (const ImuMount& im : rig.imus) {
+      const Eigen::Isometry3d T = im.T_body_imu.inverse() * l.T_body_lidar;
+      const std::string config = ShippedConfig(l, im);
+      f << "  - {lidar: " << l.topic << ", imu: " << im.topic
+        << ", T_imu_lidar: {t: " << Vec(T.translation())
+        << ", q_xyzw: " << Quat(Eigen::Quaterniond(T.linear()))
+        << "}, config: " << (config.empty() ? "none" : config) << "}\n";
+    }
+  }
+}
+
 void WriteMeta(const std::string& path, const SequenceSpec& spec, const SceneSpec& scene,
                const Rig& rig, const std::vector<ImuSimulator>& imus, const Trajectory& trajectory,
                const SequenceOutput& out) {
@@ -83,6 +107,7 @@ void WriteMeta(const std::string& path, const SequenceSpec& spec, const SceneSpe
       << ",\n     T_body_imu: {t: " << Vec(mount->T_body_imu.translation())
       << ", q_xyzw: " << Quat(Eigen::Quaterniond(mount->T_body_imu.linear())) << "}}\n";
   }
+  WritePairs(f, rig);
   f << "scans: " << out.scans << "\npoints: " << out.points << "\nimu_samples: " << out.imu_samples
     << "\n";
   WriteStops(f, trajectory);

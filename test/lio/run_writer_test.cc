@@ -40,6 +40,22 @@ std::string ReadFile(const std::string& path) {
 }
 
 // A restart shows in scans.csv (state and reset columns) and in summary.json (its events).
+// Every column of scans.csv is described, with its unit, in docs/scans_csv.md.
+TEST(RunWriter, EveryScansCsvColumnIsDocumented) {
+  std::ifstream in(std::string(EALIO_SOURCE_DIR) + "/docs/scans_csv.md");
+  ASSERT_TRUE(in) << "docs/scans_csv.md";
+  std::stringstream doc;
+  doc << in.rdbuf();
+  std::stringstream header(RunWriter::CsvHeader());
+  int columns = 0;
+  for (std::string column; std::getline(header, column, ',');) {
+    ++columns;
+    EXPECT_NE(doc.str().find("`" + column + "`"), std::string::npos)
+        << "scans.csv column '" << column << "' is not in docs/scans_csv.md";
+  }
+  EXPECT_GT(columns, 50);
+}
+
 TEST(RunWriter, RecordsRestartsAndTheState) {
   const std::string dir =
       std::string(EALIO_BINARY_DIR) + "/test_data/run_writer_" + std::to_string(::getpid());

@@ -41,6 +41,10 @@ TEST(GeneratedBag, PassesEalioBagInfo) {
     EXPECT_NE(out.find(topic), std::string::npos) << topic << "\n" << out;
   }
   EXPECT_NE(out.find("livox_ros_driver/CustomMsg"), std::string::npos) << out;
+  // The VLP-16's PointCloud2: its fields, and the convention `auto` picks for them.
+  EXPECT_NE(out.find("fields: x:float32 y:float32 z:float32"), std::string::npos) << out;
+  EXPECT_NE(out.find("time:float32"), std::string::npos) << out;
+  EXPECT_NE(out.find("input.point_time auto reads: velodyne (time)"), std::string::npos) << out;
 }
 
 TEST(GeneratedBag, PassesTheRosPythonReader) {

@@ -53,6 +53,25 @@ TEST(Sequence, SameSeedSameBytesOtherSeedOtherNoise) {
   EXPECT_FALSE(ReadAll(a.meta) == ReadAll(c.meta));  // other initial biases
 }
 
+// meta.yaml gives T_imu_lidar for every LiDAR and IMU, and the shipped config that fits.
+TEST(Sequence, MetaGivesEveryPairsExtrinsic) {
+  SequenceSpec spec = ShortDemo(4);
+  spec.sensor = "avia+vlp16";
+  spec.duration = 0.5;
+  const std::string meta = ReadAll(GenerateSequence(spec, TempDir("pairs"), ConfigDir()).meta);
+  EXPECT_NE(meta.find("  - {lidar: /livox/lidar, imu: /livox/imu, T_imu_lidar: {t: [0.04165, "
+                      "0.02326, -0.0284], q_xyzw: [0, 0, 0, 1]}, config: config/sim_avia.yaml}"),
+            std::string::npos)
+      << meta;
+  // The VLP-16 above the Xsens (0.45 m), and the Xsens 0.10 m behind and 0.15 m below the Avia.
+  EXPECT_NE(meta.find("{lidar: /velodyne_points, imu: /imu/data, T_imu_lidar: {t: [0, 0, 0.45]"),
+            std::string::npos)
+      << meta;
+  EXPECT_NE(meta.find("{lidar: /velodyne_points, imu: /livox/imu, T_imu_lidar: {t: [-0.1, 0, 0.3]"),
+            std::string::npos)
+      << meta;
+}
+
 TEST(Sequence, BagReadsBackWithBotanicGardenTopics) {
   SequenceSpec spec = ShortDemo(3);
   spec.sensor = "avia+vlp16";
