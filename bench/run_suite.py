@@ -14,7 +14,8 @@ iG-LIO and EA-LIO papers do on BotanicGarden), and writes into the results folde
   machine.txt                            CPU, cores, compiler, build type
 
   bench/run_suite.py [--suite default] [--modes baseline,angle,full] [--repeat 5]
-                     [--build build] [--cache data/suite] [--out results] [--quick]
+                     [--build build] [--cache ./ealio_suite_data] [--out ./ealio_suite_results]
+                     [--quick]
                      [--all-repeats]
 --quick runs the short demo sequence once per mode (the CI smoke).
 ealio is deterministic, so once two runs of a mode give byte-identical trajectories the
@@ -35,15 +36,22 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def parse_args():
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--suite", default="default")
-    p.add_argument("--sequences", default="", help="comma-separated subset (default: all)")
-    p.add_argument("--modes", default="baseline,angle,full")
-    p.add_argument("--repeat", type=int, default=5)
-    p.add_argument("--build", default=os.path.join(ROOT, "build"))
-    p.add_argument("--config", default=os.path.join(ROOT, "config", "sim_avia.yaml"))
-    p.add_argument("--cache", default=os.path.join(ROOT, "data", "suite"))
-    p.add_argument("--out", default=os.path.join(ROOT, "results"))
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0],
+                                formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    p.add_argument("--suite", default="default",
+                   help="a suite of config/suites (default, degeneracy) or a suite file")
+    p.add_argument("--sequences", default="", help="comma-separated subset (empty: all)")
+    p.add_argument("--modes", default="baseline,angle,full", help="comma-separated modes")
+    p.add_argument("--repeat", type=int, default=5,
+                   help="runs per mode (two byte-identical runs stand for the rest)")
+    p.add_argument("--build", default=os.path.join(ROOT, "build"),
+                   help="the build folder holding apps/")
+    p.add_argument("--config", default=os.path.join(ROOT, "config", "sim_avia.yaml"),
+                   help="the config every run uses")
+    p.add_argument("--cache", default=os.path.join(os.getcwd(), "ealio_suite_data"),
+                   help="generated sequences, reused by seed (in the current folder)")
+    p.add_argument("--out", default=os.path.join(os.getcwd(), "ealio_suite_results"),
+                   help="tables and runs (in the current folder)")
     p.add_argument("--quick", action="store_true", help="the demo sequence, once per mode")
     p.add_argument("--all-repeats", action="store_true",
                    help="run every repeat even after two identical runs")
@@ -134,13 +142,19 @@ def table(results, seqs, modes, metric):
             f = statistics.mean(r[metric] for r in results[name]["full"])
             red.append((b - f) / b * 100.0 if b > 0 else 0.0)
         lines.append("")
-        lines.append("Average reduction of full against baseline: %.1f %%" % statistics.mean(red))
+        mean = statistics.mean(red)
+        lines.append("On average over the sequences, `full` is %s than `baseline` by %.1f %%."
+                     % ("better" if mean >= 0 else "worse", abs(mean)))
     return "\n".join(lines) + "\n"
 
 
 def timing_table(results, seqs, modes):
-    lines = ["| sequence | mode | median ms | p99 ms | real-time x | preprocess | associate |"
-             " solve | degeneracy | map | peak RSS MB |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["Per-scan time of the first run of each mode; the stage columns are means in ms, "
+             "'undistort + preprocess' the undistortion, downsampling, covariances and normals.",
+             "",
+             "| sequence | mode | median ms | p99 ms | real-time x | undistort + preprocess ms |"
+             " associate ms | solve ms | degeneracy ms | map ms | peak RSS MB |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, _ in seqs:
         for m in modes:
             r = results[name][m][0]

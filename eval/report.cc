@@ -12,6 +12,9 @@
 namespace ealio::eval {
 namespace {
 
+// Fewer RPE pairs than this get a hint under the table.
+constexpr std::size_t kFewRpePairs = 10;
+
 std::string Num(double v, int precision = 12) { return JsonNumber(v, precision); }
 // Stamps (Unix seconds ~1.7e9) keep nanoseconds.
 std::string Stamp(double t) { return JsonStamp(t, 9); }
@@ -126,6 +129,12 @@ std::string FormatTable(const EvalResult& r) {
     name << "RPE/" << r.params.rpe.delta << "m (m)";
     StatsRow(os, name.str(), r.rpe.trans);
     StatsRow(os, "RPE rot (deg)", r.rpe.rot_deg);
+    // A few pairs make a statistic of noise: say how to get more.
+    if (r.rpe.pairs.size() < kFewRpePairs) {
+      os << "RPE: only " << r.rpe.pairs.size() << " pair" << (r.rpe.pairs.size() == 1 ? "" : "s")
+         << " of " << r.params.rpe.delta
+         << " m of path; a shorter --delta (or --all_pairs) gives more\n";
+    }
   } else if (!r.rpe_skipped.empty()) {
     os << "RPE skipped: " << r.rpe_skipped << "\n";
   }

@@ -25,7 +25,9 @@ and exits 0, so that scripts calling it keep going.
 
 import argparse
 import csv
+import json
 import os
+import re
 import sys
 
 try:
@@ -143,60 +145,75 @@ def _save(fig, path):
     print("plot_run: wrote %s" % path)
 
 
-def plot_trajectory_top(out_path, est, ref, ape):
+def plot_trajectory_top(out_path, est, ref, ape, alignment):
     """(a) Top view: estimate (coloured by APE when ape_per_pose.csv exists) and reference."""
     fig, ax = plt.subplots(figsize=(7, 6))
     if ape is not None:
         ax.plot(ape["ref_x"], ape["ref_y"], "k--", lw=1, label="ground truth")
-        sc = ax.scatter(ape["x"], ape["y"], c=ape["trans_error"], s=4, cmap="jet",
-                        label="estimate (aligned)")
+        sc = ax.scatter(ape["x"], ape["y"], c=ape["trans_error"], s=4, cmap="jet")
+        # A grey proxy: the scatter's own legend marker would take one colour of the map.
+        ax.plot([], [], "o", color="0.5", ms=4, label="estimate, coloured by APE")
         fig.colorbar(sc, ax=ax, label="APE (m)")
+        frame = "ground-truth frame, estimate aligned (%s)" % alignment
     else:
         if ref is not None:
             ax.plot(ref[:, 1], ref[:, 2], "k--", lw=1, label="ground truth")
         if est is not None:
             ax.plot(est[:, 1], est[:, 2], "b-", lw=1, label="estimate (not aligned)")
+        frame = "each in its own frame, not aligned"
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(loc="best")
-    ax.set_title("trajectory, top view")
+    ax.set_title("trajectory, top view\n%s" % frame, fontsize="medium")
     _save(fig, out_path)
 
 
-def plot_ape_time(out_path, ape):
+def plot_ape_time(out_path, ape, alignment):
     """(b) Translation and rotation APE over time."""
     t = ape["time"] - ape["time"][0]
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.plot(t, ape["trans_error"], "b-", lw=1, label="translation (m)")
     rmse = float(np.sqrt(np.mean(ape["trans_error"] ** 2)))
     ax.axhline(rmse, color="b", ls=":", lw=1, label="RMSE %.3f m" % rmse)
-    ax.set_xlabel("time (s)")
+    ax.set_xlabel("time since the first pose (s)")
     ax.set_ylabel("APE (m)")
     if "rot_error_deg" in ape:
         ax2 = ax.twinx()
-        ax2.plot(t, ape["rot_error_deg"], "r-", lw=0.8, alpha=0.7, label="rotation (deg)")
-        ax2.set_ylabel("APE (deg)", color="r")
+        ax2.plot(t, ape["rot_error_deg"], "r-", lw=0.8, alpha=0.7)
+        ax2.set_ylabel("rotation APE (deg, red)", color="r")
     ax.legend(loc="upper left")
-    ax.set_title("APE over time")
+    ax.set_title("APE over time (alignment: %s)" % alignment)
     _save(fig, out_path)
 
 
-def plot_scores(out_path, scans):
-    """(c) Degeneracy scores over time, gated scans (s_deg < tau_global) marked."""
+SCORE_LABELS = (("s_deg", "k-", "s_deg: fused score, eq. 15"),
+                ("s_r", "r-", "s_r: rotation block, eq. 11"),
+                ("s_t", "g-", "s_t: translation block, eq. 11"),
+                ("s_angle", "b-", "s_angle: normals' agreement, eq. 14"))
+
+
+def plot_scores(out_path, scans, tau):
+    """(c) Degeneracy scores over time, the gate's tau, gated and forced scans marked."""
     t = scans["time"] - scans["time"][0]
-    fig, ax = plt.subplots(figsize=(9, 4))
-    for name, style in (("s_deg", "k-"), ("s_r", "r-"), ("s_t", "g-"), ("s_angle", "b-")):
-        ax.plot(t, scans[name], style, lw=1 if name == "s_deg" else 0.7, label=name)
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    for name, style, label in SCORE_LABELS:
+        ax.plot(t, scans[name], style, lw=1 if name == "s_deg" else 0.7, label=label)
+    if tau is not None:
+        ax.axhline(tau, color="m", ls="--", lw=1, label="tau_global %.2f: the gate" % tau)
     gated = scans["gated"] > 0.5
     if np.any(gated):
         ax.plot(t[gated], scans["s_deg"][gated], "mx", ms=5,
                 label="gated (%d of %d)" % (int(gated.sum()), gated.size))
+    forced = scans["forced_insert"] > 0.5 if "forced_insert" in scans else np.zeros(0, bool)
+    if np.any(forced):
+        ax.plot(t[forced], scans["s_deg"][forced], "c^", ms=5,
+                label="inserted despite the gate (%d)" % int(forced.sum()))
     ax.set_ylim(-0.05, 1.05)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("score")
-    ax.legend(loc="lower right", ncol=5, fontsize="small")
-    ax.set_title("degeneracy scores")
+    ax.set_xlabel("time since the first scan (s)")
+    ax.set_ylabel("score (1: well constrained)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+    ax.set_title("degeneracy scores (docs/scans_csv.md)")
     _save(fig, out_path)
 
 
@@ -218,7 +235,8 @@ def plot_map_top(out_path, cloud, est, max_points):
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.set_title("map, top view (%d points shown)" % xyz.shape[0])
+    ax.set_title("map, top view, odometry frame (not aligned; %d points shown)" % xyz.shape[0],
+                 fontsize="medium")
     _save(fig, out_path)
 
 
@@ -239,7 +257,7 @@ def plot_suite(out_path, rows):
     ax.set_xticks(x)
     ax.set_xticklabels(sequences, rotation=30, ha="right")
     ax.set_ylabel("APE RMSE (m)")
-    ax.legend()
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))  # outside: it hides no bar
     ax.set_title("APE RMSE per sequence and mode")
     _save(fig, out_path)
 
@@ -272,6 +290,30 @@ def run_suite(target):
                read_suite_table(table))
 
 
+def read_alignment(ape_json):
+    """The alignment ealio_eval scored the APE with (ape.json), for the titles."""
+    try:
+        with open(ape_json) as f:
+            return json.load(f)["alignment"]["mode"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return "unknown"
+
+
+def read_tau(summary_json):
+    """map_update.tau_global of the config the run names in summary.json, or None."""
+    try:
+        with open(summary_json) as f:
+            config = json.load(f)["config"]
+        with open(config) as f:
+            for line in f:
+                m = re.match(r"\s+tau_global:\s*([0-9.eE+-]+)", line)
+                if m:
+                    return float(m.group(1))
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+    return None
+
+
 def run_folder(run_dir, ref_path, max_points):
     if not os.path.isdir(run_dir):
         raise InputError("%s: not a folder" % run_dir)
@@ -284,17 +326,18 @@ def run_folder(run_dir, ref_path, max_points):
         ape = read_csv_columns(path("ape_per_pose.csv"),
                                ["time", "x", "y", "ref_x", "ref_y", "trans_error"])
     made = 0
+    alignment = read_alignment(path("ape.json"))
     if est is not None or ref is not None or ape is not None:
-        plot_trajectory_top(path("trajectory_top.png"), est, ref, ape)
+        plot_trajectory_top(path("trajectory_top.png"), est, ref, ape, alignment)
         made += 1
     if ape is not None and ape["time"].size:
-        plot_ape_time(path("ape_time.png"), ape)
+        plot_ape_time(path("ape_time.png"), ape, alignment)
         made += 1
     if os.path.isfile(path("scans.csv")):
         scans = read_csv_columns(path("scans.csv"),
                                  ["time", "s_r", "s_t", "s_angle", "s_deg", "gated"])
         if scans["time"].size:
-            plot_scores(path("scores.png"), scans)
+            plot_scores(path("scores.png"), scans, read_tau(path("summary.json")))
             made += 1
     if os.path.isfile(path("map.pcd")):
         plot_map_top(path("map_top.png"), read_pcd(path("map.pcd")), est, max_points)

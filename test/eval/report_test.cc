@@ -87,6 +87,23 @@ TEST(Report, TableNamesEveryMetric) {
   }
 }
 
+// A handful of RPE pairs is noise: the table says so and how to get more; many are not.
+TEST(Report, FewRpePairsGetAHint) {
+  const auto ref = testing::Loop(200);
+  EvalParams params;
+  params.align = AlignMode::kNone;
+  params.rpe.delta = 0.5;
+  const EvalResult many = Evaluate(ref, ref, params);
+  ASSERT_GE(many.rpe.pairs.size(), 10u);
+  EXPECT_EQ(FormatTable(many).find("a shorter --delta"), std::string::npos);
+  params.rpe.delta = 20.0;  // a few lengths of it fit in the 20 s loop
+  const EvalResult r = Evaluate(ref, ref, params);
+  ASSERT_TRUE(r.has_rpe);
+  ASSERT_LT(r.rpe.pairs.size(), 10u);
+  const std::string table = FormatTable(r);
+  EXPECT_NE(table.find("a shorter --delta"), std::string::npos) << table;
+}
+
 TEST(Report, ApeTableGetsOneHeaderAndRowsAppended) {
   const fs::path dir = TempDir("table");
   const std::string path = (dir / "ape_table.csv").string();
