@@ -73,6 +73,35 @@ TEST(EalioRun, ALogGetsLinesNotAProgressLine) {
   fs::remove_all(out);
 }
 
+// On a terminal (a pseudo-terminal from util-linux's `script`) the progress line is drawn.
+TEST(EalioRun, ATerminalGetsTheProgressLine) {
+  if (testing::RunCommand("script --version").exit_code != 0) {
+    GTEST_SKIP() << "util-linux's script is not installed";
+  }
+  const std::string out = TempDir("tty");
+  const auto& seq = lio::testing::ShortDemoSequence();
+  const std::string run = std::string(EALIO_BINARY_DIR) + "/apps/ealio_run --bag " +
+                          seq.output.bag + " --config " + Config() + " --out " + out;
+  const CommandResult r = testing::RunCommand("script -qec '" + run + "' /dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\r  scans "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ealio_run: completed, "), std::string::npos) << r.output;
+  fs::remove_all(out);
+}
+
+// ealio_sim's progress bar follows the same rule: none in a log.
+TEST(EalioSim, ALogGetsNoProgressBar) {
+  const std::string out = TempDir("sim");
+  const CommandResult r = testing::RunCommand(std::string(EALIO_BINARY_DIR) +
+                                              "/apps/ealio_sim --scene demo --duration 0.5 "
+                                              "--config_dir " +
+                                              EALIO_SOURCE_DIR + "/config --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("wrote "), std::string::npos) << r.output;
+  fs::remove_all(out);
+}
+
 TEST(EalioRun, MissingBagIsAClearError) {
   const std::string out = TempDir("missing");
   const CommandResult r = RunApp("--bag /nonexistent.bag --config " + Config() + " --out " + out);
