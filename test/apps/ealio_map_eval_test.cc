@@ -8,6 +8,7 @@
 
 #include "../lio/sim_fixture.h"
 #include "io/pcd.h"
+#include "test/common/files.h"
 #include "test/common/run_command.h"
 
 namespace ealio {
@@ -20,19 +21,10 @@ using testing::CommandResult;
 const std::string kApps = std::string(EALIO_BINARY_DIR) + "/apps/";
 
 std::string TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("ealio_map_eval_test_" + name + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
+  return testing::FreshTempDir("ealio_map_eval_test_", name);
 }
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string ReadAll(const std::string& path) { return testing::ReadWholeFile(path); }
 
 // The number after `"key": ` following the first `after` in `text`.
 double NumberAfter(const std::string& text, const std::string& after, const std::string& key) {

@@ -12,6 +12,7 @@
 
 #include "io/pcd.h"
 #include "io/trajectory.h"
+#include "test/common/files.h"
 #include "test/common/run_command.h"
 #include "test/mapping/scenes.h"
 
@@ -26,19 +27,10 @@ const std::string kTool = std::string(EALIO_BINARY_DIR) + "/apps/ealio_scan_dege
 const std::string kConfig = std::string(EALIO_SOURCE_DIR) + "/config/sim_avia.yaml";
 
 std::string TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("ealio_scan_degeneracy_" + name + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
+  return testing::FreshTempDir("ealio_scan_degeneracy_", name);
 }
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string ReadAll(const std::string& path) { return testing::ReadWholeFile(path); }
 
 // Five scans of a box room, 0.17 m apart, in <dir>/clouds, and their poses in <dir>/poses.tum.
 void WriteRoomSequence(const std::string& dir, int scans = 5) {
