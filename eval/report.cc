@@ -131,9 +131,10 @@ std::string FormatTable(const EvalResult& r) {
     StatsRow(os, "RPE rot (deg)", r.rpe.rot_deg);
     // A few pairs make a statistic of noise: say how to get more.
     if (r.rpe.pairs.size() < kFewRpePairs) {
+      char delta[32];
+      std::snprintf(delta, sizeof(delta), "%g", r.params.rpe.delta);
       os << "RPE: only " << r.rpe.pairs.size() << " pair" << (r.rpe.pairs.size() == 1 ? "" : "s")
-         << " of " << r.params.rpe.delta
-         << " m of path; a shorter --delta (or --all_pairs) gives more\n";
+         << " of " << delta << " m of path; a shorter --delta (or --all_pairs) gives more\n";
     }
   } else if (!r.rpe_skipped.empty()) {
     os << "RPE skipped: " << r.rpe_skipped << "\n";

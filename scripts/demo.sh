@@ -19,7 +19,7 @@ build/apps/ealio_run --bag "$out/data/sequence.bag" --config config/sim_avia.yam
   --out "$out/run" --mode full
 echo "== APE against the ground truth (origin alignment)"
 build/apps/ealio_eval --est "$out/run/trajectory.tum" --ref "$out/data/ground_truth.tum" \
-  --align origin --delta 5 --out "$out/run"
+  --align origin --delta 0.5 --out "$out/run"
 echo "== plots"
 /usr/bin/python3 scripts/plot_run.py "$out/run" --ref "$out/data/ground_truth.tum"
 echo "demo: outputs in $out/run (trajectory.tum, map.pcd, scans.csv, summary.json, ape.json, *.png)"
