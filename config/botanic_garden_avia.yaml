@@ -55,6 +55,7 @@ init:                            # static initialisation
                                  # this many times
 
 preprocess:
+  point_stride: 1                # every k-th raw point is used (FAST-LIO's point_filter_num)
   min_range: 1.0                 # m; the blind zone
   max_range: 150.0               # m
   voxel_size: 0.5                # m; downsampling grid

@@ -98,6 +98,7 @@ void ReadImu(YamlReader& r, OdometryParams* p) {
 }
 
 void ReadMapping(YamlReader& r, OdometryParams* p) {
+  r.Read("preprocess.point_stride", &p->preprocess.point_stride);
   r.Read("preprocess.min_range", &p->preprocess.min_range);
   r.Read("preprocess.max_range", &p->preprocess.max_range);
   r.Read("preprocess.voxel_size", &p->preprocess.voxel_size);
@@ -292,6 +293,7 @@ void CheckInputAndImuRanges(const RangeCheck& k, const Config& c) {
 }
 
 void CheckMappingRanges(const RangeCheck& k, const OdometryParams& p) {
+  k.AtLeast("preprocess.point_stride", p.preprocess.point_stride, 1);
   k.NonNegative("preprocess.min_range", p.preprocess.min_range);
   k.Rule("preprocess.max_range", p.preprocess.max_range, "> preprocess.min_range",
          p.preprocess.max_range > p.preprocess.min_range);

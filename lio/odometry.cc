@@ -310,7 +310,10 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
                             params_.zero_velocity)
                   .still;
   }
-  const std::vector<Eigen::Vector3d> points = UndistortScan(scan, motion, params_.T_imu_lidar);
+  const int stride = params_.preprocess.point_stride;
+  const std::vector<Eigen::Vector3d> points =
+      stride > 1 ? UndistortScan(ThinScan(scan, stride), motion, params_.T_imu_lidar)
+                 : UndistortScan(scan, motion, params_.T_imu_lidar);
   e.timings.undistort = MsSince(t0);
 
   t0 = Clock::now();

@@ -1,11 +1,23 @@
 #include "lio/scan_preparation.h"
 
+#include <algorithm>
+
 namespace ealio::lio {
 namespace {
 
 constexpr double kNormalCloudVoxel = 0.2;  // m
 
 }  // namespace
+
+LidarScan ThinScan(const LidarScan& scan, int stride) {
+  LidarScan out;
+  out.time_begin = scan.time_begin;
+  out.time_end = scan.time_end;
+  const std::size_t k = static_cast<std::size_t>(std::max(1, stride));
+  out.points.reserve(scan.points.size() / k + 1);
+  for (std::size_t i = 0; i < scan.points.size(); i += k) out.points.push_back(scan.points[i]);
+  return out;
+}
 
 ScanPreparation::ScanPreparation(const mapping::PreprocessParams& preprocess,
                                  const mapping::NormalParams& normals,

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/types.h"
 #include "lio/sliding_window.h"
 #include "mapping/normals.h"
 #include "mapping/preprocess.h"
@@ -20,6 +21,9 @@ struct PreparedScan {
   mapping::PreprocessStats stats;
   int stable_normals = 0;
 };
+
+// Points 0, k, 2k, ... of `scan` (its times kept): the scan preprocess.point_stride makes.
+LidarScan ThinScan(const LidarScan& scan, int stride);
 
 class ScanPreparation {
  public:

@@ -13,6 +13,9 @@
 namespace ealio::mapping {
 
 struct PreprocessParams {
+  // Every k-th point of a scan is used, before undistortion (FAST-LIO's and iG-LIO's
+  // point_filter_num); 1 keeps them all. Applied by lio/ (ThinScan), where the raw scan is.
+  int point_stride = 1;
   double min_range = 0.5;    // m; closer returns (the blind zone: the platform) are dropped
   double max_range = 150.0;  // m
   double voxel_size = 0.5;   // m, edge of the downsampling grid

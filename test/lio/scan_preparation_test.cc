@@ -42,5 +42,28 @@ TEST(ScanPreparationTest, ExtrinsicMovesPointsCovariancesAndNormals) {
   }
 }
 
+// preprocess.point_stride: points 0, k, 2k, ... with their own times; the scan's span kept.
+TEST(ScanPreparationTest, ThinScanKeepsEveryKthPoint) {
+  LidarScan scan;
+  scan.time_begin = 10.0;
+  scan.time_end = 10.1;
+  for (int i = 0; i < 10; ++i) {
+    LidarPoint p;
+    p.p_lidar = Eigen::Vector3f(static_cast<float>(i), 0.0f, 0.0f);
+    p.time = 10.0 + 0.01 * i;
+    scan.points.push_back(p);
+  }
+  const LidarScan third = ThinScan(scan, 3);
+  ASSERT_EQ(third.points.size(), 4u);  // 0, 3, 6, 9
+  for (size_t j = 0; j < third.points.size(); ++j) {
+    EXPECT_EQ(third.points[j].p_lidar.x(), 3.0f * j);
+    EXPECT_EQ(third.points[j].time, scan.points[3 * j].time);
+  }
+  EXPECT_EQ(third.time_begin, 10.0);
+  EXPECT_EQ(third.time_end, 10.1);
+  EXPECT_EQ(ThinScan(scan, 1).points.size(), 10u);
+  EXPECT_EQ(ThinScan(scan, 0).points.size(), 10u);  // below 1 means 1
+}
+
 }  // namespace
 }  // namespace ealio::lio
