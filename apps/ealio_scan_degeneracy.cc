@@ -26,6 +26,7 @@
 
 #include "degeneracy/map_update_policy.h"
 #include "degeneracy/scan_report.h"
+#include "eval/json_text.h"
 #include "io/io_error.h"
 #include "io/pcd.h"
 #include "io/trajectory.h"
@@ -47,6 +48,7 @@ namespace fs = std::filesystem;
 namespace io = ealio::io;
 namespace lio = ealio::lio;
 namespace degeneracy = ealio::degeneracy;
+namespace eval = ealio::eval;
 
 constexpr int kExitInputError = 1;
 constexpr int kExitUsageError = 2;
@@ -87,24 +89,17 @@ Eigen::Isometry3d ToIsometry(const ealio::StampedPose& pose) {
   return T;
 }
 
-// The q-quantile of `v` (nearest rank; v non-empty).
-double Quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
-  return v[i];
-}
-
-std::string Distribution(const std::vector<double>& v) {
+// p5 / median / p95 / max (nearest rank) as JSON; an unconstrained block's infinite kappa is
+// null, as in the other JSON files the tools write.
+std::string Distribution(std::vector<double> v) {
   if (v.empty()) return "null";
-  char buf[256];
-  std::snprintf(buf, sizeof(buf), "{\"p5\": %.6g, \"median\": %.6g, \"p95\": %.6g, \"max\": %.6g}",
-                Quantile(v, 0.05), Quantile(v, 0.5), Quantile(v, 0.95), Quantile(v, 1.0));
-  // JSON has no infinity: an unconstrained block's kappa is reported as a string.
-  std::string s = buf;
-  for (std::string::size_type at; (at = s.find("inf")) != std::string::npos;) {
-    s.replace(at, 3, "\"inf\"");
-  }
-  return s;
+  std::sort(v.begin(), v.end());
+  const auto num = [&v](double q) {
+    const auto i = static_cast<size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
+    return eval::JsonNumber(v[i], 6);
+  };
+  return "{\"p5\": " + num(0.05) + ", \"median\": " + num(0.5) + ", \"p95\": " + num(0.95) +
+         ", \"max\": " + num(1.0) + "}";
 }
 
 struct Summary {
@@ -128,7 +123,8 @@ struct Summary {
 
   std::string Json(const std::string& config, const std::string& mode, double fov_deg) const {
     std::ostringstream j;
-    j << "{\n  \"config\": \"" << config << "\",\n  \"mode\": \"" << mode << "\",\n"
+    j << "{\n  \"config\": " << eval::JsonQuote(config)
+      << ",\n  \"mode\": " << eval::JsonQuote(mode) << ",\n"
       << "  \"fov_deg\": " << fov_deg << ",\n"
       << "  \"scans\": " << scans << ",\n  \"assessed\": " << assessed << ",\n"
       << "  \"kappa_above_100\": " << kappa_above_100 << ",\n  \"gated\": " << gated << ",\n"

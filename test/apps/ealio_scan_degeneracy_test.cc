@@ -108,6 +108,28 @@ TEST(EalioScanDegeneracy, ScoresEveryScanAfterTheFirst) {
   fs::remove_all(dir);
 }
 
+// A block whose largest singular value is below degeneracy.epsilon has an infinite kappa,
+// which JSON cannot hold: summary.json gives null (the other tools' convention), the CSV "inf".
+TEST(EalioScanDegeneracy, AnInfiniteKappaIsNullInTheSummary) {
+  const std::string dir = TempDir("unbounded");
+  WriteRoomSequence(dir);
+  std::string yaml = ReadAll(kConfig);
+  const std::string key = "  epsilon: 1.0e-6";
+  ASSERT_NE(yaml.find(key), std::string::npos);
+  yaml.replace(yaml.find(key), key.size(), "  epsilon: 1.0e30");  // every block below it
+  const std::string config = dir + "/eps.yaml";
+  std::ofstream(config) << yaml;
+  const CommandResult r =
+      testing::RunCommand(kTool + " --clouds " + dir + "/clouds --poses " + dir +
+                          "/poses.tum --config " + config + " --out " + dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string json = ReadAll(dir + "/out/summary.json");
+  EXPECT_NE(json.find("\"kappa_t\": {\"p5\": null"), std::string::npos) << json;
+  EXPECT_EQ(json.find("inf"), std::string::npos) << json;
+  EXPECT_NE(ReadAll(dir + "/out/scan_degeneracy.csv").find(",inf,inf,"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 // Bad input: one line naming the cause, exit 1 (input) or 2 (arguments), nothing half-written.
 TEST(EalioScanDegeneracy, BadInputGivesOneClearMessage) {
   const std::string dir = TempDir("bad");
