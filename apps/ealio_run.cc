@@ -154,8 +154,10 @@ class Terminal {
     }
     progress_ = mode == "true" || (mode == "auto" && ::isatty(STDERR_FILENO));
   }
-  // The bag's first stamp: warnings then say how far into the bag they are.
-  void SetBagStart(double t) { bag_start_ = t; }
+  // A message's stamp: the first one is the bag's start, which warnings are timed from.
+  void SeeStamp(double t) {
+    if (std::isnan(bag_start_)) bag_start_ = t;
+  }
   void Progress(const ealio::lio::Estimate& e, int scans, double wall_s) {
     if (!progress_) return;
     const double bag_seconds = e.time - bag_start_;
@@ -193,9 +195,11 @@ class Terminal {
 
 Terminal g_terminal;
 
-// Prints a warning and counts it in summary.json.
+void PrintWarning(const std::string& w) { g_terminal.Line("warning: " + g_terminal.BagTime(w)); }
+
+// Prints a warning and counts it in summary.json (an estimate's warnings are counted with it).
 void Warn(const std::string& w, ealio::lio::RunWriter* writer) {
-  g_terminal.Line("warning: " + g_terminal.BagTime(w));
+  PrintWarning(w);
   writer->CountWarning();
 }
 
@@ -310,11 +314,10 @@ std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWrit
                 ealio::lio::Odometry* odometry, InitWitness* witness, ImuGapWatch* gaps) {
   ealio::io::BagReader reader(FLAGS_bag, a.config.input);
   const auto wall0 = std::chrono::steady_clock::now();
-  double first_stamp = -1.0;
   LidarUseWatch watch(std::max(1, a.config.odometry.guard.max_lidar_lost_scans));
   odometry->SetCallback([&](const ealio::lio::Estimate& e) {
     writer->Add(e);
-    for (const std::string& w : e.warnings) g_terminal.Line("warning: " + g_terminal.BagTime(w));
+    for (const std::string& w : e.warnings) PrintWarning(w);
     watch.Add(e, writer);
     if (bag_out) bag_out->WriteOdometry("/ealio/odometry", e.state, "world", "imu");
     const double wall =
@@ -331,10 +334,7 @@ std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWrit
   reader_news();
   while (g_signal == 0 && reader.Next(&msg)) {
     reader_news();
-    if (first_stamp < 0.0) {
-      first_stamp = msg.stamp;
-      g_terminal.SetBagStart(first_stamp);
-    }
+    g_terminal.SeeStamp(msg.stamp);
     if (msg.kind == ealio::io::BagMessageKind::kImu) {
       if (!odometry->initialized()) witness->Add(msg.imu);
       gaps->Add(msg.imu, writer);

@@ -55,10 +55,10 @@ std::string FieldList(const RawCloud& cloud) {
 // The input.point_time value whose field `auto` read (CloudDecodeStats::time_field).
 std::string AutoPointTime(const std::string& field) {
   if (field.empty()) return "none";
-  const std::pair<const char*, const char*> names[] = {
-      {"time", "velodyne"}, {"t", "ouster"}, {"timestamp", "hesai"}, {"offset_time", "livox"}};
-  for (const auto& [f, name] : names) {
-    if (field == f) return std::string(name) + " (" + field + ")";
+  for (TimeConvention c : AllTimeConventions()) {
+    if (field == TimeConventionField(c)) {
+      return std::string(TimeConventionName(c)) + " (" + field + ")";
+    }
   }
   return field;
 }

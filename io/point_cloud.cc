@@ -93,45 +93,53 @@ struct TimeSpec {
 bool IsFloat(FieldType t) { return t == FieldType::kFloat32 || t == FieldType::kFloat64; }
 bool IsInteger(FieldType t) { return !IsFloat(t) && FieldTypeSize(t) > 0; }
 
+// The fixed conventions: their input.point_time name, the field each reads and how.
+struct TimeRule {
+  TimeConvention convention;
+  const char* config_name;
+  const char* field;
+  bool want_float;
+  double scale;
+  bool absolute;
+};
+constexpr TimeRule kTimeRules[] = {
+    {TimeConvention::kVelodyne, "velodyne", "time", true, 1.0, false},
+    {TimeConvention::kOuster, "ouster", "t", false, 1e-9, false},
+    {TimeConvention::kHesai, "hesai", "timestamp", true, 1.0, true},
+    {TimeConvention::kLivox, "livox", "offset_time", false, 1e-9, false},
+};
+
+const TimeRule* RuleOf(TimeConvention c) {
+  for (const TimeRule& r : kTimeRules) {
+    if (r.convention == c) return &r;
+  }
+  return nullptr;
+}
+
 // Resolves the per-point time field of one convention; returns false if its field is
 // absent, throws if it is present with a type the convention does not define.
 bool ResolveConvention(const RawCloud& cloud, TimeConvention c, const std::string& what,
                        TimeSpec* spec) {
-  struct Rule {
-    TimeConvention convention;
-    const char* name;
-    bool want_float;
-    double scale;
-    bool absolute;
-  };
-  static const Rule kRules[] = {
-      {TimeConvention::kVelodyne, "time", true, 1.0, false},
-      {TimeConvention::kOuster, "t", false, 1e-9, false},
-      {TimeConvention::kHesai, "timestamp", true, 1.0, true},
-      {TimeConvention::kLivox, "offset_time", false, 1e-9, false},
-  };
-  for (const Rule& r : kRules) {
-    if (r.convention != c) continue;
-    const CloudField* f = FindField(cloud, r.name);
-    if (!f) return false;
-    const bool ok = r.want_float ? IsFloat(f->type) : IsInteger(f->type);
-    if (!ok) {
-      throw IoError(IoErrorCode::kBadMessage,
-                    what + ": time field '" + f->name + "' has unsupported datatype " +
-                        std::to_string(static_cast<int>(f->type)) + " for its convention");
-    }
-    // A float32 holds today's absolute time in steps of 128 s: every point would be timed
-    // wrong, and the scan with them.
-    if (r.absolute && f->type != FieldType::kFloat64) {
-      throw IoError(IoErrorCode::kBadMessage,
-                    what + ": time field '" + f->name +
-                        "' holds absolute seconds and must be float64, not float32 (set "
-                        "input.point_time for this driver)");
-    }
-    *spec = TimeSpec{MakeReader(cloud, *f, what), r.name, r.scale, r.absolute};
-    return true;
+  const TimeRule* r = RuleOf(c);
+  if (r == nullptr) return false;
+  const CloudField* f = FindField(cloud, r->field);
+  if (!f) return false;
+  const bool ok = r->want_float ? IsFloat(f->type) : IsInteger(f->type);
+  if (!ok) {
+    throw IoError(IoErrorCode::kBadMessage,
+                  what + ": time field '" + f->name + "' has unsupported datatype " +
+                      std::to_string(static_cast<int>(f->type)) + " for its convention");
   }
-  return false;
+  // A float32 holds today's absolute time in steps of 128 s: every point would be timed
+  // wrong, and the scan with them.
+  if (r->absolute && f->type != FieldType::kFloat64) {
+    throw IoError(IoErrorCode::kBadMessage,
+                  what + ": time field '" + f->name +
+                      "' holds absolute seconds and must be float64, not float32 (set "
+                      "input.point_time for this driver)");
+  }
+  *spec = TimeSpec{MakeReader(cloud, *f, what), r->field, r->scale, r->absolute};
+  return true;
 }
 
 // "x, y, z, intensity, t": the cloud's field names, for messages about a missing one.
@@ -139,22 +147,6 @@ std::string FieldNames(const RawCloud& cloud) {
   std::string names;
   for (const CloudField& f : cloud.fields) names += (names.empty() ? "" : ", ") + f.name;
   return names.empty() ? "none" : names;
-}
-
-// The field a fixed convention reads ("time", "t", ...).
-const char* ConventionField(TimeConvention c) {
-  switch (c) {
-    case TimeConvention::kVelodyne:
-      return "time";
-    case TimeConvention::kOuster:
-      return "t";
-    case TimeConvention::kHesai:
-      return "timestamp";
-    case TimeConvention::kLivox:
-      return "offset_time";
-    default:
-      return "";
-  }
 }
 
 TimeSpec ResolveTime(const RawCloud& cloud, const CloudDecodeParams& params,
@@ -174,15 +166,14 @@ TimeSpec ResolveTime(const RawCloud& cloud, const CloudDecodeParams& params,
                       params.time_absolute};
     }
     case TimeConvention::kAuto:
-      for (TimeConvention c : {TimeConvention::kVelodyne, TimeConvention::kOuster,
-                               TimeConvention::kHesai, TimeConvention::kLivox}) {
-        if (ResolveConvention(cloud, c, what, &spec)) return spec;
+      for (const TimeRule& r : kTimeRules) {  // in the table's order
+        if (ResolveConvention(cloud, r.convention, what, &spec)) return spec;
       }
       return spec;
     default:
       if (!ResolveConvention(cloud, params.time, what, &spec)) {
         throw IoError(IoErrorCode::kBadMessage, what + ": input.point_time wants the field '" +
-                                                    ConventionField(params.time) +
+                                                    TimeConventionField(params.time) +
                                                     "', which the cloud does not have; its " +
                                                     "fields: " + FieldNames(cloud) +
                                                     " (input.point_time: auto finds any "
@@ -246,6 +237,32 @@ void CheckTimeUnit(const TimeSpec& ts, std::uint64_t implausible, std::size_t po
 }
 
 }  // namespace
+
+const char* TimeConventionName(TimeConvention c) {
+  switch (c) {
+    case TimeConvention::kAuto:
+      return "auto";
+    case TimeConvention::kCustom:
+      return "custom";
+    case TimeConvention::kNone:
+      return "none";
+    default:
+      return RuleOf(c)->config_name;
+  }
+}
+
+const char* TimeConventionField(TimeConvention c) {
+  const TimeRule* r = RuleOf(c);
+  return r ? r->field : "";
+}
+
+const std::vector<TimeConvention>& AllTimeConventions() {
+  static const std::vector<TimeConvention> all = {
+      TimeConvention::kAuto,  TimeConvention::kVelodyne, TimeConvention::kOuster,
+      TimeConvention::kHesai, TimeConvention::kLivox,    TimeConvention::kCustom,
+      TimeConvention::kNone};
+  return all;
+}
 
 int FieldTypeSize(FieldType type) {
   switch (type) {

@@ -57,6 +57,13 @@ enum class TimeConvention {
   kNone,      // ignore any time field: the scan is instantaneous at header.stamp
 };
 
+// The input.point_time name of a convention ("velodyne", "auto", ...), the field a fixed one
+// reads ("time", "t", "timestamp", "offset_time"; "" for auto, custom and none), and every
+// convention in the order the config lists them.
+const char* TimeConventionName(TimeConvention c);
+const char* TimeConventionField(TimeConvention c);
+const std::vector<TimeConvention>& AllTimeConventions();
+
 struct CloudDecodeParams {
   TimeConvention time = TimeConvention::kAuto;
   // Only for kCustom.

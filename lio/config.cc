@@ -2,6 +2,10 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <vector>
+
+#include "io/point_cloud.h"
 
 namespace ealio::lio {
 namespace {
@@ -52,17 +56,13 @@ void ReadInput(YamlReader& r, io::BagReaderParams* in) {
     in->lidar_format =
         format == "livox" ? io::LidarFormat::kLivoxCustom : io::LidarFormat::kPointCloud2;
   }
+  std::vector<std::string> conventions;
+  for (io::TimeConvention c : io::AllTimeConventions())
+    conventions.push_back(io::TimeConventionName(c));
   std::string time;
-  if (r.ReadChoice("input.point_time",
-                   {"auto", "velodyne", "ouster", "hesai", "livox", "custom", "none"}, &time)) {
-    using io::TimeConvention;
-    const TimeConvention conv[] = {TimeConvention::kAuto,   TimeConvention::kVelodyne,
-                                   TimeConvention::kOuster, TimeConvention::kHesai,
-                                   TimeConvention::kLivox,  TimeConvention::kCustom,
-                                   TimeConvention::kNone};
-    const char* names[] = {"auto", "velodyne", "ouster", "hesai", "livox", "custom", "none"};
-    for (int i = 0; i < 7; ++i) {
-      if (time == names[i]) in->cloud.time = conv[i];
+  if (r.ReadChoice("input.point_time", conventions, &time)) {
+    for (io::TimeConvention c : io::AllTimeConventions()) {
+      if (time == io::TimeConventionName(c)) in->cloud.time = c;
     }
   }
   r.Read("input.point_time_field", &in->cloud.time_field);

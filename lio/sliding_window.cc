@@ -76,6 +76,23 @@ struct SlidingWindowEstimator::LidarTerms {
   // which the baseline leaves to the IMU: a 0.4 deg tilt the sparse corridor never lost.)
   int position_count() const { return static_cast<int>(gicp.size() + point_to_plane.size()); }
 
+  // Every term as a residual block on `pose`, the blocks of a previous solve dropped.
+  void AddAllTo(ceres::Problem* problem, double* pose, const EstimatorParams& e) {
+    blocks.clear();
+    ids = {};
+    AddTo(problem, pose, gicp, e.gicp_loss, &ids.gicp);
+    AddTo(problem, pose, point_to_plane, e.point_to_plane_loss, &ids.point_to_plane);
+    AddTo(problem, pose, angle, e.angle_loss, &ids.angle);
+    AddTo(problem, pose, angle_cross, e.angle_loss, &ids.angle);
+  }
+
+  // The correspondence counts of a report.
+  void CountInto(SolveReport* report) const {
+    report->gicp = static_cast<int>(gicp.size());
+    report->point_to_plane = static_cast<int>(point_to_plane.size());
+    report->angle = static_cast<int>(angle.size() + angle_cross.size());
+  }
+
   // With no robust loss, the points of a type share batched residual blocks (Ceres' per-block
   // overhead dominates at thousands of points; bench/factors_benchmark.cc finds blocks of 256
   // fastest, as one block of thousands falls out of cache); a loss needs a block per point.
@@ -214,11 +231,7 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
     if (last || converged) break;
   }
   report.lidar_used = terms != nullptr;
-  if (terms) {
-    report.gicp = static_cast<int>(terms->gicp.size());
-    report.point_to_plane = static_cast<int>(terms->point_to_plane.size());
-    report.angle = static_cast<int>(terms->angle.size() + terms->angle_cross.size());
-  }
+  if (terms) terms->CountInto(&report);
   masked_directions_ = report.weak_directions;
   auto t0 = std::chrono::steady_clock::now();
   if (terms) SummarizeLidar(&s, *terms);
@@ -309,16 +322,9 @@ bool SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool last_r
   }
   const EstimatorParams& e = params_.estimator;
   if (terms) {
-    terms->blocks.clear();
-    terms->ids = {};
-    terms->AddTo(&problem, newest->pose, terms->gicp, e.gicp_loss, &terms->ids.gicp);
-    terms->AddTo(&problem, newest->pose, terms->point_to_plane, e.point_to_plane_loss,
-                 &terms->ids.point_to_plane);
-    terms->AddTo(&problem, newest->pose, terms->angle, e.angle_loss, &terms->ids.angle);
-    terms->AddTo(&problem, newest->pose, terms->angle_cross, e.angle_loss, &terms->ids.angle);
+    terms->AddAllTo(&problem, newest->pose, e);
+    MaskWeakDirections(&problem, newest, terms, report);
   }
-
-  if (terms) MaskWeakDirections(&problem, newest, terms, report);
 
   ceres::Solver::Options options;
   // Sparse: each LiDAR row touches 6 of the window's 16 N columns; the dense normal equations
@@ -378,16 +384,9 @@ SolveReport SlidingWindowEstimator::LidarTermsAt(const BodyScan& scan, const map
   ceres::Problem problem(BorrowingProblemOptions());
   factors::PoseManifold manifold;
   problem.AddParameterBlock(s.pose, kPoseSize, &manifold);
-  const EstimatorParams& e = params_.estimator;
-  terms->AddTo(&problem, s.pose, terms->gicp, e.gicp_loss, &terms->ids.gicp);
-  terms->AddTo(&problem, s.pose, terms->point_to_plane, e.point_to_plane_loss,
-               &terms->ids.point_to_plane);
-  terms->AddTo(&problem, s.pose, terms->angle, e.angle_loss, &terms->ids.angle);
-  terms->AddTo(&problem, s.pose, terms->angle_cross, e.angle_loss, &terms->ids.angle);
+  terms->AddAllTo(&problem, s.pose, params_.estimator);
   report.lidar_used = true;
-  report.gicp = static_cast<int>(terms->gicp.size());
-  report.point_to_plane = static_cast<int>(terms->point_to_plane.size());
-  report.angle = static_cast<int>(terms->angle.size() + terms->angle_cross.size());
+  terms->CountInto(&report);
   report.hessian =
       factors::ComputeLidarHessian(problem, s.pose, terms->ids, DegeneracyHessianOptions());
   return report;
