@@ -47,6 +47,7 @@ DEFINE_string(mode, "", "baseline, angle or full (default: the config's estimato
 DEFINE_double(start, -1.0, "seconds after the bag's start to begin (default: the config's)");
 DEFINE_double(duration, -1.0, "seconds to process (default: the config's; 0 = to the end)");
 DEFINE_int32(window_size, 0, "sliding-window states (default: the config's)");
+DEFINE_int32(threads, 0, "threads per scan, 0 = every core (default: the config's threads)");
 DEFINE_string(frame, "imu", "frame of trajectory.tum: imu, lidar or gt (extrinsics.imu_gt)");
 DEFINE_bool(write_bag, false, "also write the estimate as nav_msgs/Odometry to DIR/odometry.bag");
 DEFINE_string(progress, "auto",
@@ -112,6 +113,10 @@ Args ParseArgs() {
   }
   CheckSeconds("start", FLAGS_start);
   CheckSeconds("duration", FLAGS_duration);
+  if (FlagGiven("threads") && FLAGS_threads < 0) {
+    throw std::invalid_argument("--threads must be >= 0 (0: every core), not " +
+                                std::to_string(FLAGS_threads));
+  }
   if (FlagGiven("window_size") && FLAGS_window_size < 1) {
     throw std::invalid_argument("--window_size must be at least 1, not " +
                                 std::to_string(FLAGS_window_size));
@@ -130,6 +135,7 @@ Args ParseArgs() {
   if (FlagGiven("start")) a.config.input.start = FLAGS_start;
   if (FlagGiven("duration")) a.config.input.duration = FLAGS_duration;
   if (FlagGiven("window_size")) a.config.odometry.estimator.window_size = FLAGS_window_size;
+  if (FlagGiven("threads")) a.config.odometry.threads = FLAGS_threads;
   if (FLAGS_frame == "lidar") {
     a.T_imu_out = a.config.odometry.T_imu_lidar;
   } else if (FLAGS_frame == "gt") {

@@ -1,7 +1,8 @@
 // The per-scan stages of the odometry on simulated Avia frames of the two densest scenes of
 // the suite (garden, trail), with the shipped sim_avia.yaml parameters:
 //   ealio_lio_benchmark --benchmark_filter=Prepare
-// BM_Prepare* time ScanPreparation (downsampling with VSCE, the normals' cloud, the normals),
+// BM_Prepare* time ScanPreparation (downsampling with VSCE, the normals' cloud, the normals;
+// BM_Prepare on 1 and 2 threads: `taskset -c 0,1` to give it both),
 // BM_PlaneSearch and BM_GicpSearch the correspondence searches of one scan against a map of
 // the ten scans before it (placed with the ground truth), as the association runs them.
 #include <map>
@@ -11,6 +12,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "core/parallel.h"
 #include "lio/config.h"
 #include "lio/scan_preparation.h"
 #include "mapping/correspondence.h"
@@ -77,9 +79,11 @@ const std::vector<Vector3d>& QueryFrame(const std::string& name) {
   return Frames(name).lidar.back();
 }
 
+// The argument is the thread count (ThreadPool); 1 runs on the caller alone.
 void BM_Prepare(benchmark::State& state, const std::string& scene) {
+  ealio::ThreadPool pool(static_cast<int>(state.range(0)));
   const ealio::lio::ScanPreparation prep(Params().preprocess, Params().normals,
-                                         Isometry3d::Identity());
+                                         Isometry3d::Identity(), &pool);
   const std::vector<Vector3d>& points = QueryFrame(scene);
   int stable = 0;
   for (auto _ : state) {
@@ -90,8 +94,16 @@ void BM_Prepare(benchmark::State& state, const std::string& scene) {
   state.counters["points"] = static_cast<double>(points.size());
   state.counters["stable_normals"] = stable;
 }
-BENCHMARK_CAPTURE(BM_Prepare, garden, std::string("garden"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Prepare, trail, std::string("trail"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Prepare, garden, std::string("garden"))
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Prepare, trail, std::string("trail"))
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond);
 
 void BM_PrepareWithoutNormals(benchmark::State& state, const std::string& scene) {
   const ealio::lio::ScanPreparation prep(Params().preprocess, Params().normals,

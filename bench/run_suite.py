@@ -52,6 +52,10 @@ def parse_args():
                    help="generated sequences, reused by seed (in the current folder)")
     p.add_argument("--out", default=os.path.join(os.getcwd(), "ealio_suite_results"),
                    help="tables and runs (in the current folder)")
+    p.add_argument("--pin", type=int, default=-1,
+                   help="run ealio_run on this core alone (taskset -c); -1: unpinned")
+    p.add_argument("--threads", type=int, default=-1,
+                   help="ealio_run --threads (-1: the config's; 0: every core it may run on)")
     p.add_argument("--quick", action="store_true", help="the demo sequence, once per mode")
     p.add_argument("--all-repeats", action="store_true",
                    help="run every repeat even after two identical runs")
@@ -94,9 +98,13 @@ def generate(args, name, seed, log):
 
 
 def run_mode(args, data, run_dir, mode, log):
-    wall, rss = run([app(args, "ealio_run"), "--bag", os.path.join(data, "sequence.bag"),
-                     "--config", args.config, "--out", run_dir, "--mode", mode,
-                     "--progress=false"], log)
+    cmd = [app(args, "ealio_run"), "--bag", os.path.join(data, "sequence.bag"),
+           "--config", args.config, "--out", run_dir, "--mode", mode, "--progress=false"]
+    if args.threads >= 0:
+        cmd.append("--threads=%d" % args.threads)
+    if args.pin >= 0:
+        cmd = ["taskset", "-c", str(args.pin)] + cmd
+    wall, rss = run(cmd, log)
     run([app(args, "ealio_eval"), "--est", os.path.join(run_dir, "trajectory.tum"),
          "--ref", os.path.join(data, "ground_truth.tum"), "--align", "origin", "--delta", "0",
          "--out", run_dir], log)
@@ -186,7 +194,11 @@ def machine_line(args):
     except OSError:
         compiler = "?"
     cxx = subprocess.run([compiler, "--version"], capture_output=True, text=True).stdout.split("\n")[0]
-    return "%s, %d cores, %s, %s build" % (cpu, os.cpu_count(), cxx, build_type)
+    pin = "ealio_run pinned to core %d" % args.pin if args.pin >= 0 else "unpinned"
+    threads = ("config's threads" if args.threads < 0 else
+               "--threads=%d" % args.threads)
+    return "%s, %d cores, %s, %s build, %s, %s" % (cpu, os.cpu_count(), cxx, build_type, pin,
+                                                  threads)
 
 
 def main():
@@ -204,6 +216,9 @@ def main():
         seqs = [s for s in seqs if (s[0] in wanted if wanted else s[0] != "demo")]
     if not seqs:
         sys.exit("run_suite: no sequence selected")
+    if args.pin >= 0 and args.pin >= os.cpu_count():
+        sys.exit("run_suite: --pin %d, but this machine has cores 0-%d" % (args.pin,
+                                                                       os.cpu_count() - 1))
     results, nondeterministic = {}, []
     for name, seed in seqs:
         print("run_suite: %s (seed %s)" % (name, seed), flush=True)

@@ -3,6 +3,7 @@
 # find_package(ealio) gets the same targets.
 include(CMakeFindDependencyMacro)
 
+find_dependency(Threads)
 find_dependency(Eigen3 3.3 NO_MODULE)
 find_dependency(Ceres 2.1)
 find_dependency(yaml-cpp)

@@ -4,6 +4,7 @@
 # origin alignment, as the paper does. The topics, input.imu_acc_unit and extrinsics.imu_lidar are
 # required, every other key is optional; an unknown key is an error.
 name: botanic_garden_avia        # a label for reports (summary.json)
+threads: 0                       # threads per scan; 0 = every core (same trajectory for any count)
 
 input:
   lidar_topic: /livox/lidar      # the LiDAR topic

@@ -3,6 +3,7 @@
 # required; every other key is optional (a missing key keeps the default shown). An unknown
 # key is an error.
 name: sim_avia                   # a label for reports (summary.json)
+threads: 0                       # threads per scan; 0 = every core (same trajectory for any count)
 
 input:
   lidar_topic: /livox/lidar      # the LiDAR topic

@@ -4,6 +4,7 @@
 # The topics, input.imu_acc_unit and extrinsics.imu_lidar are required; every other key
 # is optional (a missing key keeps the default shown). An unknown key is an error.
 name: velodyne                   # a label for reports (summary.json)
+threads: 0                       # threads per scan; 0 = every core (same trajectory for any count)
 
 input:
   lidar_topic: /velodyne_points  # the LiDAR topic

@@ -1,1 +1,1 @@
-ealio_add_module(core PUBLIC_DEPS Eigen3::Eigen)
+ealio_add_module(core PUBLIC_DEPS Eigen3::Eigen Threads::Threads)

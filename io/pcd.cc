@@ -61,34 +61,6 @@ class QuietPcl {
   pcl::console::VERBOSITY_LEVEL level_;
 };
 
-// x y z intensity as float32 and time as float64, packed: 24 bytes a point.
-pcl::PCLPointCloud2 CloudWithTime(const std::vector<PcdPoint>& points) {
-  pcl::PCLPointCloud2 blob;
-  const char* names[] = {"x", "y", "z", "intensity", "time"};
-  for (std::uint32_t k = 0; k < 5; ++k) {
-    pcl::PCLPointField f;
-    f.name = names[k];
-    f.offset = 4 * k;
-    f.datatype = k < 4 ? pcl::PCLPointField::FLOAT32 : pcl::PCLPointField::FLOAT64;
-    f.count = 1;
-    blob.fields.push_back(f);
-  }
-  blob.point_step = 24;
-  blob.width = static_cast<std::uint32_t>(points.size());
-  blob.height = 1;
-  blob.row_step = blob.point_step * blob.width;
-  blob.is_dense = true;
-  blob.data.resize(static_cast<std::size_t>(blob.row_step));
-  std::uint8_t* out = blob.data.data();
-  for (const PcdPoint& q : points) {
-    const float xyzi[4] = {q.p.x(), q.p.y(), q.p.z(), q.intensity};
-    std::memcpy(out, xyzi, sizeof(xyzi));
-    std::memcpy(out + 16, &q.time, sizeof(double));
-    out += blob.point_step;
-  }
-  return blob;
-}
-
 // The `time` field of a read cloud, if it has one of 1 float32 or float64.
 void ReadTimes(const pcl::PCLPointCloud2& blob, std::vector<PcdPoint>* points) {
   for (const pcl::PCLPointField& f : blob.fields) {
@@ -111,16 +83,77 @@ void ReadTimes(const pcl::PCLPointCloud2& blob, std::vector<PcdPoint>* points) {
 
 }  // namespace
 
+struct PcdStreamWriter::Impl {
+  std::string path;
+  std::ofstream out;
+  std::size_t expected = 0;
+  std::size_t written = 0;
+  std::vector<char> buffer;  // whole points, written in blocks
+
+  void Flush() {
+    out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    buffer.clear();
+    if (!out) throw IoError(IoErrorCode::kWriteFailed, "cannot write PCD '" + path + "'");
+  }
+};
+
+namespace {
+
+constexpr std::size_t kPointBytes = 24;  // x y z intensity float32, time float64
+constexpr std::size_t kBufferBytes = kPointBytes << 14;
+
+// The header PCL writes for the same fields, so the file reads as any binary PCD.
+std::string TimedPcdHeader(std::size_t num_points) {
+  std::ostringstream h;
+  h << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n"
+    << "FIELDS x y z intensity time\nSIZE 4 4 4 4 8\nTYPE F F F F F\nCOUNT 1 1 1 1 1\n"
+    << "WIDTH " << num_points << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << num_points
+    << "\nDATA binary\n";
+  return h.str();
+}
+
+}  // namespace
+
+PcdStreamWriter::PcdStreamWriter(const std::string& path, std::size_t num_points)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  impl_->expected = num_points;
+  impl_->out.open(path, std::ios::binary | std::ios::trunc);
+  if (!impl_->out) throw IoError(IoErrorCode::kWriteFailed, "cannot create PCD '" + path + "'");
+  impl_->buffer.reserve(kBufferBytes);
+  const std::string header = TimedPcdHeader(num_points);
+  impl_->buffer.assign(header.begin(), header.end());
+}
+
+PcdStreamWriter::~PcdStreamWriter() = default;
+
+void PcdStreamWriter::Add(const PcdPoint& point) {
+  const float xyzi[4] = {point.p.x(), point.p.y(), point.p.z(), point.intensity};
+  char bytes[kPointBytes];
+  std::memcpy(bytes, xyzi, sizeof(xyzi));
+  std::memcpy(bytes + sizeof(xyzi), &point.time, sizeof(double));
+  impl_->buffer.insert(impl_->buffer.end(), bytes, bytes + kPointBytes);
+  ++impl_->written;
+  if (impl_->buffer.size() >= kBufferBytes) impl_->Flush();
+}
+
+void PcdStreamWriter::Close() {
+  if (impl_->written != impl_->expected) {
+    throw IoError(IoErrorCode::kWriteFailed,
+                  "PCD '" + impl_->path + "': " + std::to_string(impl_->written) +
+                      " points written, " + std::to_string(impl_->expected) + " announced");
+  }
+  impl_->Flush();
+  impl_->out.close();
+  if (!impl_->out)
+    throw IoError(IoErrorCode::kWriteFailed, "cannot write PCD '" + impl_->path + "'");
+}
+
 void WritePcd(const std::string& path, const std::vector<PcdPoint>& points, bool with_time) {
   if (with_time && !points.empty()) {
-    int rc = -1;
-    try {
-      const QuietPcl quiet;
-      rc = pcl::PCDWriter().writeBinary(path, CloudWithTime(points));
-    } catch (const std::exception& e) {
-      throw IoError(IoErrorCode::kWriteFailed, "cannot write PCD '" + path + "': " + e.what());
-    }
-    if (rc != 0) throw IoError(IoErrorCode::kWriteFailed, "cannot write PCD '" + path + "'");
+    PcdStreamWriter writer(path, points.size());
+    for (const PcdPoint& q : points) writer.Add(q);
+    writer.Close();
     return;
   }
   pcl::PointCloud<pcl::PointXYZI> cloud;

@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+#include <string>
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "core/types.h"
@@ -17,6 +21,27 @@ struct PcdPoint {
   Eigen::Vector3f p = Eigen::Vector3f::Zero();
   float intensity = 0.0f;
   double time = std::numeric_limits<double>::quiet_NaN();  // NaN: not known
+};
+
+// Streams a binary PCD of x y z intensity (float32) and time (float64), 24 bytes a point, to
+// a file, the header first: a map of millions of points is written without a copy of them
+// in memory (PCL's writer wanted two, and they were the run's peak memory).
+class PcdStreamWriter {
+ public:
+  // Creates (truncates) `path` for `num_points` points. Throws IoError(kWriteFailed).
+  PcdStreamWriter(const std::string& path, std::size_t num_points);
+  ~PcdStreamWriter();
+  PcdStreamWriter(const PcdStreamWriter&) = delete;
+  PcdStreamWriter& operator=(const PcdStreamWriter&) = delete;
+
+  void Add(const PcdPoint& point);
+  // Flushes and closes; throws IoError(kWriteFailed) if a write failed or the number of
+  // points added is not the one announced.
+  void Close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 // Writes (truncates) a binary PCD, with the `time` field if `with_time`. Throws

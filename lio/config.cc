@@ -276,6 +276,7 @@ void CheckInputAndImuRanges(const RangeCheck& k, const Config& c) {
     k.NotEmpty("input.point_time_field", c.input.cloud.time_field);
   }
   const OdometryParams& p = c.odometry;
+  k.NonNegative("threads", p.threads);
   k.Positive("imu.acc_noise", p.imu.acc_noise);
   k.Positive("imu.gyro_noise", p.imu.gyro_noise);
   k.Positive("imu.acc_bias_walk", p.imu.acc_bias_walk);
@@ -408,6 +409,7 @@ void CheckRanges(const std::string& file, const Config& c) {
 Config FromReader(YamlReader& r) {
   Config c;
   r.Read("name", &c.name);
+  r.Read("threads", &c.odometry.threads);
   ReadInput(r, &c.input);
   ReadTransform(r, "extrinsics.imu_lidar", &c.odometry.T_imu_lidar);
   ReadTransform(r, "extrinsics.imu_gt", &c.T_imu_gt);

@@ -34,9 +34,10 @@ constexpr int kBootstrapScans = 5;
 
 Odometry::Odometry(const OdometryParams& params)
     : params_(params),
+      pool_(std::make_unique<ThreadPool>(ResolveThreadCount(params.threads))),
       initializer_(params.init),
-      preparation_(params.preprocess, params.normals, params.T_imu_lidar),
-      estimator_(params),
+      preparation_(params.preprocess, params.normals, params.T_imu_lidar, pool_.get()),
+      estimator_(params, pool_.get()),
       guard_(params.guard),
       policy_(params.map_update),
       map_(params.map) {}
@@ -312,8 +313,8 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   }
   const int stride = params_.preprocess.point_stride;
   const std::vector<Eigen::Vector3d> points =
-      stride > 1 ? UndistortScan(ThinScan(scan, stride), motion, params_.T_imu_lidar)
-                 : UndistortScan(scan, motion, params_.T_imu_lidar);
+      stride > 1 ? UndistortScan(ThinScan(scan, stride), motion, params_.T_imu_lidar, pool_.get())
+                 : UndistortScan(scan, motion, params_.T_imu_lidar, pool_.get());
   e.timings.undistort = MsSince(t0);
 
   t0 = Clock::now();

@@ -138,6 +138,7 @@ class Odometry {
   void CountClockMismatch(double scan_time, double imu_time);
 
   OdometryParams params_;
+  std::unique_ptr<ThreadPool> pool_;  // before the stages that hold it
   ImuInitializer initializer_;
   ScanPreparation preparation_;
   SlidingWindowEstimator estimator_;

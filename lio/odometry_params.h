@@ -105,6 +105,10 @@ struct OdometryParams {
   // the paper does not say). 0 disables the override.
   int max_consecutive_gated = 10;
   GuardParams guard;
+  // Threads that share each scan's undistortion, preprocessing, normals and association
+  // (0: every core this process may run on). The trajectory is the same for any count: the
+  // work is cut into chunks that do not depend on it (core/parallel.h).
+  int threads = 0;
 };
 
 // Applies the mode to the dependent switches (angle residual, map-update policy, Hessian).

@@ -264,24 +264,31 @@ double RunWriter::StampTime(std::uint32_t stamp) const {
 }
 
 void RunWriter::WriteMap(const mapping::VoxelMap& map) {
-  std::vector<io::PcdPoint> points;
-  // intensity: the voxel's confidence q_v; time: the end of the scan that inserted the point.
-  map.ForEachVoxel([&](const mapping::Voxel& v) {
-    for (int i = 0; i < v.num_points; ++i) {
-      io::PcdPoint q;
-      q.p = v.Point(i).cast<float>();
-      q.intensity = static_cast<float>(v.confidence);
-      q.time = StampTime(v.stamps[i]);
-      points.push_back(q);
-    }
-  });
+  std::size_t count = 0;
+  map.ForEachVoxel([&](const mapping::Voxel& v) { count += v.num_points; });
   // Write then rename, like summary.json: a run killed while writing keeps no half map.
   const std::string path = dir_ + "/map.pcd", tmp = path + ".tmp";
   try {
     // 24 bytes a point (x y z intensity float32, time float64) and a header of a few hundred
     // bytes.
-    CheckFreeSpace(dir_, 24 * points.size() + 4096, path);
-    io::WritePcd(tmp, points, /*with_time=*/true);
+    CheckFreeSpace(dir_, 24 * count + 4096, path);
+    if (count == 0) {
+      io::WritePcd(tmp, {}, /*with_time=*/true);
+    } else {
+      // Streamed from the voxels: no copy of the map's points is held while writing.
+      io::PcdStreamWriter writer(tmp, count);
+      // intensity: the voxel's confidence q_v; time: the end of the scan that inserted it.
+      map.ForEachVoxel([&](const mapping::Voxel& v) {
+        for (int i = 0; i < v.num_points; ++i) {
+          io::PcdPoint q;
+          q.p = v.Point(i).cast<float>();
+          q.intensity = static_cast<float>(v.confidence);
+          q.time = StampTime(v.stamps[i]);
+          writer.Add(q);
+        }
+      });
+      writer.Close();
+    }
     std::filesystem::rename(tmp, path);
   } catch (const std::exception&) {
     std::error_code ec;

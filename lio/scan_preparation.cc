@@ -1,6 +1,7 @@
 #include "lio/scan_preparation.h"
 
 #include <algorithm>
+#include <optional>
 
 namespace ealio::lio {
 namespace {
@@ -21,22 +22,31 @@ LidarScan ThinScan(const LidarScan& scan, int stride) {
 
 ScanPreparation::ScanPreparation(const mapping::PreprocessParams& preprocess,
                                  const mapping::NormalParams& normals,
-                                 const Eigen::Isometry3d& T_imu_lidar)
-    : preprocess_(preprocess), normals_(normals), T_imu_lidar_(T_imu_lidar) {}
+                                 const Eigen::Isometry3d& T_imu_lidar, ThreadPool* pool)
+    : preprocess_(preprocess), normals_(normals), T_imu_lidar_(T_imu_lidar), pool_(pool) {}
 
 PreparedScan ScanPreparation::Prepare(double time,
                                       const std::vector<Eigen::Vector3d>& points_lidar_end,
                                       bool with_normals) const {
   // Ranges, the blind zone and the normals' viewpoint are the LiDAR's, so this runs in its
   // frame; only the results move to the body frame.
-  const mapping::PreprocessedScan pre = mapping::Preprocess(points_lidar_end, preprocess_);
+  // The regions are fitted to the scan thinned to a fine grid: the same surfaces, a fraction
+  // of the neighbours to visit (normals were most of the per-scan time at full resolution).
+  // That grid is built while another thread downsamples the scan.
+  std::vector<Eigen::Vector3d> normal_cloud;
+  std::optional<mapping::PointGrid> normal_grid;
+  mapping::FilteredPointsTask build_normal_grid;
+  if (with_normals) {
+    build_normal_grid = [&](const std::vector<Eigen::Vector3d>& filtered) {
+      normal_cloud = mapping::VoxelCentroids(filtered, kNormalCloudVoxel);
+      normal_grid.emplace(normal_cloud, normals_.max_radius());
+    };
+  }
+  const mapping::PreprocessedScan pre =
+      mapping::Preprocess(points_lidar_end, preprocess_, pool_, build_normal_grid);
   std::vector<mapping::MultiRadiusNormal> normals(pre.points.size());
   if (with_normals) {
-    // The regions are fitted to the scan thinned to a fine grid: the same surfaces, a fraction
-    // of the neighbours to visit (normals were most of the per-scan time at full resolution).
-    normals =
-        normals_.ComputeStable(pre.points, mapping::VoxelCentroids(pre.filtered, kNormalCloudVoxel),
-                               Eigen::Vector3d::Zero());
+    normals = normals_.ComputeStable(pre.points, *normal_grid, Eigen::Vector3d::Zero(), pool_);
   }
   const Eigen::Matrix3d R = T_imu_lidar_.linear();
   PreparedScan out;

@@ -27,8 +27,10 @@ LidarScan ThinScan(const LidarScan& scan, int stride);
 
 class ScanPreparation {
  public:
+  // `pool` (may be null: the caller's thread alone) shares each scan's points among its threads
+  // and must outlive this object.
   ScanPreparation(const mapping::PreprocessParams& preprocess, const mapping::NormalParams& normals,
-                  const Eigen::Isometry3d& T_imu_lidar);
+                  const Eigen::Isometry3d& T_imu_lidar, ThreadPool* pool = nullptr);
 
   // `points_lidar_end`: the scan's points in the LiDAR frame at the scan end time. Normals are
   // estimated only when `with_normals` (the angle residual needs them; the baseline does not).
@@ -39,6 +41,7 @@ class ScanPreparation {
   mapping::PreprocessParams preprocess_;
   mapping::MultiRadiusNormalEstimator normals_;
   Eigen::Isometry3d T_imu_lidar_;
+  ThreadPool* pool_;
 };
 
 }  // namespace ealio::lio

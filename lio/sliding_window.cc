@@ -41,6 +41,9 @@ double MaxPointShift(const double* before, const double* after, double radius) {
   return (PosePosition(after) - PosePosition(before)).norm() + angle * radius;
 }
 
+// Scan points per chunk of the parallel association (about 150 us of searches).
+constexpr std::size_t kPointsPerChunk = 128;
+
 }  // namespace
 
 NavState ToNavState(double time, const double* pose, const double* speed_bias) {
@@ -125,7 +128,8 @@ struct SlidingWindowEstimator::PointMatch {
   mapping::PlaneTarget plane;
 };
 
-SlidingWindowEstimator::SlidingWindowEstimator(const OdometryParams& params) : params_(params) {
+SlidingWindowEstimator::SlidingWindowEstimator(const OdometryParams& params, ThreadPool* pool)
+    : params_(params), pool_(pool) {
   if (params_.estimator.window_size < 1) {
     throw std::invalid_argument("estimator.window_size must be at least 1");
   }
@@ -240,20 +244,61 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
   return report;
 }
 
+// The terms of a range of scan points, made on one thread: concatenated in the order of the
+// ranges, they are the terms of one pass over the whole scan.
+struct SlidingWindowEstimator::TermLists {
+  std::vector<factors::GicpTerm> gicp;
+  std::vector<factors::PointToPlaneTerm> point_to_plane;
+  std::vector<factors::AngleTerm> angle;
+  std::vector<factors::AngleCrossTerm> angle_cross;
+
+  void AppendTo(LidarTerms* terms) const {
+    const auto append = [](const auto& from, auto* to) {
+      to->insert(to->end(), from.begin(), from.end());
+    };
+    append(gicp, &terms->gicp);
+    append(point_to_plane, &terms->point_to_plane);
+    append(angle, &terms->angle);
+    append(angle_cross, &terms->angle_cross);
+  }
+};
+
 std::unique_ptr<SlidingWindowEstimator::LidarTerms> SlidingWindowEstimator::Associate(
     const BodyScan& scan, const mapping::VoxelMap& map, const State& state,
     std::vector<PointMatch>* matches) const {
+  const Eigen::Matrix3d R = PoseRotation(state.pose).normalized().toRotationMatrix();
+  const Eigen::Vector3d t = PosePosition(state.pose);
+  const mapping::CorrespondenceSearch search(map, params_.correspondence);
+  const std::size_t n = scan.points.size();
+  std::vector<TermLists> parts(ThreadPool::NumChunks(n, kPointsPerChunk));
+  const auto associate_chunk = [&](std::size_t begin, std::size_t end) {
+    AssociateRange(scan, search, R, t, begin, end, matches, &parts[begin / kPointsPerChunk]);
+  };
+  if (pool_ == nullptr) {
+    for (std::size_t c = 0; c < parts.size(); ++c) {
+      associate_chunk(c * kPointsPerChunk, std::min(n, (c + 1) * kPointsPerChunk));
+    }
+  } else {
+    pool_->ForChunks(n, kPointsPerChunk, associate_chunk);
+  }
+  auto terms = std::make_unique<LidarTerms>();
+  for (const TermLists& part : parts) part.AppendTo(terms.get());
+  return terms;
+}
+
+void SlidingWindowEstimator::AssociateRange(const BodyScan& scan,
+                                            const mapping::CorrespondenceSearch& search,
+                                            const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                                            std::size_t begin, std::size_t end,
+                                            std::vector<PointMatch>* matches,
+                                            TermLists* terms) const {
   const EstimatorParams& e = params_.estimator;
   const bool use_angle = e.mode != Mode::kBaseline;
   const bool want_plane = e.use_point_to_plane || use_angle;
-  const Eigen::Matrix3d R = PoseRotation(state.pose).normalized().toRotationMatrix();
-  const Eigen::Vector3d t = PosePosition(state.pose);
   const Eigen::Vector3d viewpoint = R * scan.sensor_origin + t;
   const double cos_max_angle = std::cos(e.max_normal_angle_deg * M_PI / 180.0);
   const double reuse_d2 = e.reassociation_distance * e.reassociation_distance;
-  const mapping::CorrespondenceSearch search(map, params_.correspondence);
-  auto terms = std::make_unique<LidarTerms>();
-  for (size_t i = 0; i < scan.points.size(); ++i) {
+  for (size_t i = begin; i < end; ++i) {
     const Eigen::Vector3d& p = scan.points[i];
     const Eigen::Vector3d p_world = R * p + t;
     PointMatch& m = (*matches)[i];
@@ -295,7 +340,6 @@ std::unique_ptr<SlidingWindowEstimator::LidarTerms> SlidingWindowEstimator::Asso
       // A degenerate correspondence (singular covariance, zero normal): not used.
     }
   }
-  return terms;
 }
 
 bool SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool last_round,

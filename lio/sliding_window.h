@@ -14,6 +14,7 @@
 
 #include <ceres/problem.h>
 
+#include "core/parallel.h"
 #include "core/pose.h"
 #include "core/preintegration.h"
 #include "factors/imu_factor.h"
@@ -56,7 +57,9 @@ struct SolveReport {
 
 class SlidingWindowEstimator {
  public:
-  explicit SlidingWindowEstimator(const OdometryParams& params);
+  // `pool` (may be null: the caller's thread alone) shares the association of each scan's
+  // points among its threads and must outlive the estimator; the results do not depend on it.
+  explicit SlidingWindowEstimator(const OdometryParams& params, ThreadPool* pool = nullptr);
   ~SlidingWindowEstimator();
 
   // Starts the window at `state` with the initial prior of EstimatorParams.
@@ -98,12 +101,17 @@ class SlidingWindowEstimator {
     std::unique_ptr<factors::ZeroVelocityFactor> zero_velocity;     // null unless still
   };
   struct LidarTerms;
+  struct TermLists;
   struct PointMatch;
 
   // `matches` carries each point's map targets between the rounds of one scan: a point that
   // moved less than estimator.reassociation_distance keeps them instead of a new search.
   std::unique_ptr<LidarTerms> Associate(const BodyScan& scan, const mapping::VoxelMap& map,
                                         const State& state, std::vector<PointMatch>* matches) const;
+  // Associate's work for the scan points [begin, end), with the body at (R, t).
+  void AssociateRange(const BodyScan& scan, const mapping::CorrespondenceSearch& search,
+                      const Eigen::Matrix3d& R, const Eigen::Vector3d& t, std::size_t begin,
+                      std::size_t end, std::vector<PointMatch>* matches, TermLists* terms) const;
   // One solve; true when it moved no point within `scan_radius` of the body as far as the
   // re-association distance (converged). On the last round or once converged, it also reads
   // the LiDAR Hessian off the solved problem.
@@ -121,6 +129,7 @@ class SlidingWindowEstimator {
   void MarginalizeOldest();
 
   OdometryParams params_;
+  ThreadPool* pool_;
   factors::PoseManifold pose_manifold_;
   std::deque<State> window_;
   std::unique_ptr<factors::MarginalizationFactor> prior_;

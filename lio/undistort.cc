@@ -44,6 +44,9 @@ ImuPropagation::SlerpStep ImuPropagation::MakeSlerpStep(const Eigen::Quaterniond
 
 namespace {
 
+// Points per chunk of a parallel undistortion (about 30 us of work).
+constexpr std::size_t kPointsPerChunk = 1024;
+
 // sin(x) for the half-angles of one integration step (a few mrad): below 0.04 rad the series
 // is exact to rounding (the first term left out, x^9 / 9!, is below 2e-17 x), at a fraction
 // of the cost of the library's sin, and undistortion takes two per point.
@@ -111,30 +114,39 @@ void ImuPropagation::Cursor::PoseAt(double t, Eigen::Matrix3d* R, Eigen::Vector3
 }
 
 std::vector<Eigen::Vector3d> UndistortScan(const LidarScan& scan, const ImuPropagation& motion,
-                                           const Eigen::Isometry3d& T_imu_lidar) {
+                                           const Eigen::Isometry3d& T_imu_lidar, ThreadPool* pool) {
   const Eigen::Isometry3d T_lidar_world =
       T_imu_lidar.inverse() * motion.PoseAt(motion.end().time).inverse();
   const Eigen::Matrix3d R_lw = T_lidar_world.linear();
   const Eigen::Vector3d t_lw = T_lidar_world.translation();
   const Eigen::Matrix3d R_il = T_imu_lidar.linear();
   const Eigen::Vector3d t_il = T_imu_lidar.translation();
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(scan.points.size());
-  ImuPropagation::Cursor cursor(motion);
-  // Points share a few distinct times per integration step; reuse the relative pose.
-  double cached_time = -1e300;
-  Eigen::Matrix3d R_end_imu = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d t_end_imu = Eigen::Vector3d::Zero();
-  for (const LidarPoint& pt : scan.points) {
-    if (pt.time != cached_time) {
-      cached_time = pt.time;
-      Eigen::Matrix3d R;
-      Eigen::Vector3d p;
-      cursor.PoseAt(pt.time, &R, &p);
-      R_end_imu = R_lw * R;
-      t_end_imu = R_lw * p + t_lw;
+  std::vector<Eigen::Vector3d> out(scan.points.size());
+  // Each chunk walks the IMU steps with its own cursor: a pose depends on its time alone, so
+  // the chunks give the points of one walk over the whole scan.
+  const auto undistort_chunk = [&](std::size_t begin, std::size_t end) {
+    ImuPropagation::Cursor cursor(motion);
+    // Points share a few distinct times per integration step; reuse the relative pose.
+    double cached_time = -1e300;
+    Eigen::Matrix3d R_end_imu = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d t_end_imu = Eigen::Vector3d::Zero();
+    for (std::size_t i = begin; i < end; ++i) {
+      const LidarPoint& pt = scan.points[i];
+      if (pt.time != cached_time) {
+        cached_time = pt.time;
+        Eigen::Matrix3d R;
+        Eigen::Vector3d p;
+        cursor.PoseAt(pt.time, &R, &p);
+        R_end_imu = R_lw * R;
+        t_end_imu = R_lw * p + t_lw;
+      }
+      out[i] = R_end_imu * (R_il * pt.p_lidar.cast<double>() + t_il) + t_end_imu;
     }
-    out.push_back(R_end_imu * (R_il * pt.p_lidar.cast<double>() + t_il) + t_end_imu);
+  };
+  if (pool == nullptr) {
+    undistort_chunk(0, out.size());
+  } else {
+    pool->ForChunks(out.size(), kPointsPerChunk, undistort_chunk);
   }
   return out;
 }

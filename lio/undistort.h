@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/parallel.h"
 #include "core/preintegration.h"
 #include "core/types.h"
 
@@ -71,7 +72,9 @@ class ImuPropagation {
 // Points of `scan` in the LiDAR frame at the scan's end time, given the IMU motion during the
 // scan: p_end = T_lidar_imu * T_world_imu(t_end)^-1 * T_world_imu(t) * T_imu_lidar * p_lidar.
 // Only the motion relative to the end pose matters, so errors of the absolute pose cancel.
+// The points are shared among the threads of `pool` (none: the caller's alone), same results.
 std::vector<Eigen::Vector3d> UndistortScan(const LidarScan& scan, const ImuPropagation& motion,
-                                           const Eigen::Isometry3d& T_imu_lidar);
+                                           const Eigen::Isometry3d& T_imu_lidar,
+                                           ThreadPool* pool = nullptr);
 
 }  // namespace ealio::lio

@@ -11,6 +11,9 @@ namespace ealio::mapping {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// Queries per chunk of a parallel loop: tens of microseconds of work, against a few for
+// handing a chunk to a thread.
+constexpr std::size_t kQueriesPerChunk = 64;
 
 void Validate(const NormalParams& p) {
   auto require = [](bool ok, const std::string& what) {
@@ -41,14 +44,19 @@ MultiRadiusNormalEstimator::MultiRadiusNormalEstimator(const NormalParams& param
 
 std::vector<MultiRadiusNormal> MultiRadiusNormalEstimator::ComputeStable(
     const std::vector<Eigen::Vector3d>& queries, const std::vector<Eigen::Vector3d>& cloud,
-    const Eigen::Vector3d& viewpoint) const {
-  const PointGrid grid(cloud, max_radius());
+    const Eigen::Vector3d& viewpoint, ThreadPool* pool) const {
+  return ComputeStable(queries, PointGrid(cloud, max_radius()), viewpoint, pool);
+}
+
+std::vector<MultiRadiusNormal> MultiRadiusNormalEstimator::ComputeStable(
+    const std::vector<Eigen::Vector3d>& queries, const PointGrid& grid,
+    const Eigen::Vector3d& viewpoint, ThreadPool* pool) const {
   std::vector<MultiRadiusNormal> out(queries.size());
-  for (std::size_t i = 0; i < queries.size(); ++i) {
+  ParallelFor(pool, queries.size(), kQueriesPerChunk, [&](std::size_t i) {
     if (SmallestRegionIsPlanar(queries[i], grid, viewpoint, &out[i])) {
       out[i] = ComputeOne(queries[i], grid, viewpoint);
     }
-  }
+  });
   return out;
 }
 

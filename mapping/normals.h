@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "core/parallel.h"
 #include "mapping/covariance.h"
 #include "mapping/point_grid.h"
 
@@ -58,10 +59,16 @@ class MultiRadiusNormalEstimator {
   // As Compute, with the same is_stable_plane and normal, but a query whose smallest region
   // has too few neighbours or is not planar is returned after that region alone (valid false,
   // the larger regions empty): they could not make it stable. Most of a scan of foliage is
-  // settled by the smallest region, at a fraction of the cost of the largest.
+  // settled by the smallest region, at a fraction of the cost of the largest. The queries are
+  // shared among the threads of `pool` (none: the caller's alone), with the same results.
   std::vector<MultiRadiusNormal> ComputeStable(
       const std::vector<Eigen::Vector3d>& queries, const std::vector<Eigen::Vector3d>& cloud,
-      const Eigen::Vector3d& viewpoint = Eigen::Vector3d::Zero()) const;
+      const Eigen::Vector3d& viewpoint = Eigen::Vector3d::Zero(), ThreadPool* pool = nullptr) const;
+  // The same against a prebuilt grid of the cloud (cell size about max_radius() is fastest).
+  std::vector<MultiRadiusNormal> ComputeStable(const std::vector<Eigen::Vector3d>& queries,
+                                               const PointGrid& grid,
+                                               const Eigen::Vector3d& viewpoint,
+                                               ThreadPool* pool = nullptr) const;
 
   // One query against a prebuilt grid of the cloud (any cell size is correct; about the
   // largest radius is fastest). Allocates nothing.

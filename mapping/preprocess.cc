@@ -10,6 +10,9 @@
 namespace ealio::mapping {
 namespace {
 
+// Centroids per chunk of a parallel loop (about 20 us of work).
+constexpr std::size_t kCentroidsPerChunk = 128;
+
 void Validate(const PreprocessParams& p) {
   auto require = [](bool ok, const std::string& what) {
     if (!ok) throw MappingError("PreprocessParams: " + what);
@@ -75,36 +78,47 @@ void EstimateCovariance(const PointGrid& grid, int c, const PreprocessParams& pa
   scan->covariances[c] = cov;
   scan->regularized_covariances[c] =
       RegularizeCovariance(AnalyzeCovariance(cov, /*fast=*/true), params.plane_eigenvalues);
-  ++scan->stats.with_covariance;
+}
+
+// The centroids of the filtered points and their VSCE covariances, into `scan`.
+void DownsampleFiltered(const PreprocessParams& params, ThreadPool* pool, PreprocessedScan* scan) {
+  // Centroids of the occupied cells, in the grid's key order.
+  const PointGrid raw_grid(scan->filtered, params.voxel_size);
+  scan->points = CellCentroids(raw_grid);
+  scan->stats.downsampled = static_cast<int>(scan->points.size());
+
+  const std::size_t m = scan->points.size();
+  scan->has_covariance.assign(m, 0);
+  scan->covariances.assign(m, Eigen::Matrix3d::Identity());
+  scan->regularized_covariances.assign(m, Eigen::Matrix3d::Identity());
+  if (!params.estimate_covariance) return;
+  // The neighbours are found through the cells of the raw points, each the home of one
+  // centroid: no grid over the centroids (whose rounding could even move one into the next
+  // cell) is needed. Inside a parallel task this loop runs on the task's thread.
+  ParallelFor(pool, m, kCentroidsPerChunk, [&](std::size_t c) {
+    EstimateCovariance(raw_grid, static_cast<int>(c), params, scan);
+  });
+  for (std::uint8_t has : scan->has_covariance) scan->stats.with_covariance += has;
 }
 
 }  // namespace
 
 PreprocessedScan Preprocess(const std::vector<Eigen::Vector3d>& points_sensor,
-                            const PreprocessParams& params) {
+                            const PreprocessParams& params, ThreadPool* pool,
+                            const FilteredPointsTask& alongside) {
   Validate(params);
   PreprocessedScan scan;
   scan.stats.input = static_cast<int>(points_sensor.size());
   scan.filtered = Filter(points_sensor, params, &scan.stats);
   scan.stats.filtered = static_cast<int>(scan.filtered.size());
-
-  // Centroids of the occupied cells, in the grid's key order.
-  const PointGrid raw_grid(scan.filtered, params.voxel_size);
-  scan.points = CellCentroids(raw_grid);
-  scan.stats.downsampled = static_cast<int>(scan.points.size());
-
-  const std::size_t m = scan.points.size();
-  scan.has_covariance.assign(m, 0);
-  scan.covariances.assign(m, Eigen::Matrix3d::Identity());
-  scan.regularized_covariances.assign(m, Eigen::Matrix3d::Identity());
-  if (params.estimate_covariance) {
-    // The neighbours are found through the cells of the raw points, each the home of one
-    // centroid: no grid over the centroids (whose rounding could even move one into the
-    // next cell) is needed.
-    for (std::size_t c = 0; c < m; ++c) {
-      EstimateCovariance(raw_grid, static_cast<int>(c), params, &scan);
+  // Building the grid is the sequential part: the other task gets the second thread.
+  ParallelFor(pool, alongside ? 2 : 1, 1, [&](std::size_t task) {
+    if (task == 0) {
+      DownsampleFiltered(params, pool, &scan);
+    } else {
+      alongside(scan.filtered);
     }
-  }
+  });
   return scan;
 }
 

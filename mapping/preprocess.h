@@ -4,10 +4,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "core/parallel.h"
 #include "core/types.h"
 
 namespace ealio::mapping {
@@ -50,10 +52,16 @@ struct PreprocessedScan {
   PreprocessStats stats;
 };
 
+// Work on the filtered points that can run beside the downsampling (the normals' grid).
+using FilteredPointsTask = std::function<void(const std::vector<Eigen::Vector3d>& filtered)>;
+
 // Throws MappingError if a parameter is out of range. Ranges are measured from the origin of
-// the points' frame (the sensor).
+// the points' frame (the sensor). The covariances are shared among the threads of `pool`
+// (none: the caller's alone), with the same results; `alongside`, if given, runs on the
+// filtered points while another thread downsamples them.
 PreprocessedScan Preprocess(const std::vector<Eigen::Vector3d>& points_sensor,
-                            const PreprocessParams& params = PreprocessParams());
+                            const PreprocessParams& params = PreprocessParams(),
+                            ThreadPool* pool = nullptr, const FilteredPointsTask& alongside = {});
 
 // The centroids of the occupied cells of a grid of `voxel_size` over `points`, in the grid's
 // key order (non-finite points left out): Preprocess's downsampling alone, without its range

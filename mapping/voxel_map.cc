@@ -37,21 +37,38 @@ void Validate(const VoxelMapParams& p) {
 VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
   Validate(params_);
   inv_voxel_size_ = 1.0 / params_.voxel_size;
-  voxels_.resize(params_.capacity);
-  point_pool_.resize(static_cast<std::size_t>(params_.capacity) * params_.max_points_per_voxel);
-  stamp_pool_.resize(point_pool_.size());
+  // The slots' arrays are reserved for the whole capacity, so they never move (a Voxel's
+  // offsets and stamps point into them), but they grow with the slots in use: the pages of
+  // slots never used are never touched, and the memory a run holds is what its map needs.
+  const std::size_t capacity = static_cast<std::size_t>(params_.capacity);
+  voxels_.reserve(capacity);
+  point_pool_.reserve(capacity * params_.max_points_per_voxel);
+  stamp_pool_.reserve(capacity * params_.max_points_per_voxel);
+  slot_keys_.reserve(capacity);
+  slot_counts_.reserve(capacity);
+  lru_prev_.reserve(capacity);
+  lru_next_.reserve(capacity);
   buckets_.assign(params_.num_buckets, -1);
   const auto n = static_cast<std::uint64_t>(params_.num_buckets);
   if ((n & (n - 1)) == 0) bucket_mask_ = n - 1;
-  lru_prev_.assign(params_.capacity, -1);
-  lru_next_.assign(params_.capacity, -1);
-  slot_keys_.resize(params_.capacity);
-  slot_counts_.assign(params_.capacity, 0);
-  for (int i = 0; i < params_.capacity; ++i) {
-    voxels_[i].offsets = PointsOf(i);
-    voxels_[i].stamps = StampsOf(i);
-    voxels_[i].max_points = params_.max_points_per_voxel;
-  }
+}
+
+int VoxelMap::AddSlot() {
+  const int slot = num_used_++;
+  if (static_cast<std::size_t>(slot) < voxels_.size()) return slot;  // grown before a Clear
+  const std::size_t points = voxels_.size() + 1;
+  voxels_.emplace_back();
+  point_pool_.resize(points * params_.max_points_per_voxel);
+  stamp_pool_.resize(points * params_.max_points_per_voxel);
+  slot_keys_.emplace_back();
+  slot_counts_.push_back(0);
+  lru_prev_.push_back(-1);
+  lru_next_.push_back(-1);
+  Voxel& v = voxels_[slot];
+  v.offsets = PointsOf(slot);
+  v.stamps = StampsOf(slot);
+  v.max_points = params_.max_points_per_voxel;
+  return slot;
 }
 
 void VoxelMap::Clear() {
@@ -136,9 +153,9 @@ int VoxelMap::AcquireSlot(const VoxelKey& key, std::size_t bucket, InsertStats* 
   if (slot >= 0) {  // hash collision: the old voxel is removed and replaced (Sec. III-C, 1)
     ++stats->replaced;
     Unlink(slot);
-  } else if (num_used_ < static_cast<std::int32_t>(voxels_.size())) {
+  } else if (num_used_ < params_.capacity) {
     ++stats->created;
-    slot = num_used_++;
+    slot = AddSlot();
   } else {  // full: evict the least recently used voxel
     ++stats->created;
     ++stats->evicted;
@@ -226,14 +243,21 @@ std::vector<Eigen::Vector3d> VoxelMap::AllPoints() const {
   return out;
 }
 
+std::size_t VoxelMap::BytesPerVoxel() const {
+  return sizeof(Voxel) + sizeof(VoxelKey) + 3 * sizeof(std::int32_t) +
+         static_cast<std::size_t>(params_.max_points_per_voxel) *
+             (sizeof(Eigen::Vector3f) + sizeof(std::uint32_t));
+}
+
 std::size_t VoxelMap::MemoryBytes() const {
-  return sizeof(*this) + voxels_.capacity() * sizeof(Voxel) +
-         point_pool_.capacity() * sizeof(Eigen::Vector3f) +
-         stamp_pool_.capacity() * sizeof(std::uint32_t) +
-         buckets_.capacity() * sizeof(std::int32_t) +
-         (lru_prev_.capacity() + lru_next_.capacity()) * sizeof(std::int32_t) +
-         slot_keys_.capacity() * sizeof(VoxelKey) + slot_counts_.capacity() * sizeof(std::int32_t) +
-         scratch_.capacity() * sizeof(scratch_[0]);
+  return sizeof(*this) + buckets_.capacity() * sizeof(std::int32_t) +
+         scratch_.capacity() * sizeof(scratch_[0]) + voxels_.size() * BytesPerVoxel();
+}
+
+std::size_t VoxelMap::ReservedBytes() const {
+  return sizeof(*this) + buckets_.capacity() * sizeof(std::int32_t) +
+         scratch_.capacity() * sizeof(scratch_[0]) +
+         static_cast<std::size_t>(params_.capacity) * BytesPerVoxel();
 }
 
 }  // namespace ealio::mapping

@@ -29,7 +29,8 @@ namespace ealio::mapping {
 
 struct VoxelMapParams {
   double voxel_size = 0.5;  // m, edge of a voxel
-  // Voxels held at most. At the defaults a voxel costs ~0.5 kB (see MemoryBytes()).
+  // Voxels held at most. At the defaults a voxel costs about 0.65 kB (BytesPerVoxel()), held
+  // once the voxel is first used.
   int capacity = 200000;
   // Bucket count; collisions replace voxels, so it is kept well above the capacity
   // (4 bytes a bucket). Any positive value works; 1 makes every new voxel collide.
@@ -120,7 +121,7 @@ class VoxelMap {
   }
 
   std::size_t size() const { return static_cast<std::size_t>(num_used_); }
-  std::size_t capacity() const { return voxels_.size(); }
+  std::size_t capacity() const { return static_cast<std::size_t>(params_.capacity); }
   bool empty() const { return num_used_ == 0; }
   const VoxelMapParams& params() const { return params_; }
   // Removes every voxel; keeps the allocated storage.
@@ -132,8 +133,15 @@ class VoxelMap {
     for (int i = 0; i < num_used_; ++i) f(voxels_[i]);
   }
   std::vector<Eigen::Vector3d> AllPoints() const;
-  // Bytes held by the map (its arrays' allocated capacities plus the object itself).
+  // Bytes a voxel slot costs: its record, its key and count copies, its LRU links and its
+  // point storage (offsets and stamps).
+  std::size_t BytesPerVoxel() const;
+  // Bytes the map holds in memory: the buckets, the slots used so far (a slot stays held
+  // after Clear) and the object itself. The slots' arrays are reserved for the capacity but
+  // grow with use, so the pages of unused slots are never touched.
   std::size_t MemoryBytes() const;
+  // MemoryBytes once every slot of the capacity is in use: what the map can grow to.
+  std::size_t ReservedBytes() const;
 
  private:
   template <typename T>
@@ -156,6 +164,8 @@ class VoxelMap {
     return stamp_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel;
   }
   int AcquireSlot(const VoxelKey& key, std::size_t bucket, InsertStats* stats);
+  // The next unused slot, its arrays grown to hold it (within their reserved capacity).
+  int AddSlot();
   void ResetVoxel(int slot, const VoxelKey& key);
   void AddPoints(int slot, int begin, int end, const std::vector<Eigen::Vector3d>& points,
                  InsertStats* stats);
@@ -165,8 +175,8 @@ class VoxelMap {
 
   VoxelMapParams params_;
   double inv_voxel_size_;
-  HugeVector<Voxel> voxels_;                       // the pool, `capacity` entries
-  HugeVector<Eigen::Vector3f> point_pool_;         // capacity * max_points offsets
+  HugeVector<Voxel> voxels_;                       // the slots used, `capacity` reserved
+  HugeVector<Eigen::Vector3f> point_pool_;         // max_points offsets per slot
   HugeVector<std::uint32_t> stamp_pool_;           // their stamps (a third of their size)
   HugeVector<std::int32_t> buckets_;               // slot index or -1
   HugeVector<VoxelKey> slot_keys_;                 // voxels_[slot].key

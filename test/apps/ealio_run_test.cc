@@ -171,13 +171,31 @@ TEST(EalioRun, ARunWithoutScansFailsAndSaysWhy) {
 // Window flags that are not a number of seconds, and a negative window, are usage errors,
 // not silently the defaults.
 TEST(EalioRun, BadWindowFlagsAreUsageErrors) {
-  for (const char* args : {"--start nan", "--start inf", "--duration -1", "--duration nan",
-                           "--window_size -3", "--window_size 0", "--progress=sometimes"}) {
+  for (const char* args :
+       {"--start nan", "--start inf", "--duration -1", "--duration nan", "--window_size -3",
+        "--window_size 0", "--progress=sometimes", "--threads -1"}) {
     std::string out;
     const CommandResult r = RunShortDemo("badflag", args, &out);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
     fs::remove_all(out);
   }
+}
+
+// --threads shares each scan among threads; the run folder's trajectory and map are the
+// same bytes with one thread and with three.
+TEST(EalioRun, ThreadCountChangesNoOutputByte) {
+  std::string one, three;
+  ASSERT_EQ(RunShortDemo("threads1", "--threads 1", &one).exit_code, 0);
+  ASSERT_EQ(RunShortDemo("threads3", "--threads 3", &three).exit_code, 0);
+  for (const char* file : {"/trajectory.tum", "/map.pcd"}) {
+    std::ifstream a(one + file, std::ios::binary), b(three + file, std::ios::binary);
+    const std::string bytes_a((std::istreambuf_iterator<char>(a)), {});
+    const std::string bytes_b((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_FALSE(bytes_a.empty()) << file;
+    EXPECT_EQ(bytes_a, bytes_b) << file;
+  }
+  fs::remove_all(one);
+  fs::remove_all(three);
 }
 
 // A LiDAR whose every point is unusable (here: all inside the blind zone, as a LiDAR that

@@ -157,6 +157,10 @@ TEST(Config, OutOfRangeValuesNameTheKeyAndFile) {
     const std::string key = std::string(c.section) + "." + c.key;
     ExpectError(SimAviaWith(c.section, c.key, c.value), "key '" + key + "'");
   }
+  std::string text = SimAviaText();
+  text.replace(text.find("threads: 0"), 10, "threads: -2");
+  ExpectError(text, "key 'threads' is -2, it must be >= 0");
+  EXPECT_EQ(LoadConfig(ConfigDir() + "/sim_avia.yaml").odometry.threads, 0);
 }
 
 // A key that is given twice would lose one of its values without a word.

@@ -62,6 +62,32 @@ TEST(Odometry, IsDeterministic) {
   }
 }
 
+// Threads share the scan's work in chunks that do not depend on their count: 1, 2 and 4 threads
+// give the same bits, in every mode.
+TEST(Odometry, TrajectoryIsIdenticalForAnyThreadCount) {
+  for (Mode mode : {Mode::kBaseline, Mode::kFull}) {
+    Config config = SimConfig();
+    ApplyMode(mode, &config.odometry);
+    config.odometry.threads = 1;
+    const auto reference = RunOdometry(ShortDemoSequence().output.bag, config);
+    for (int threads : {2, 4}) {
+      config.odometry.threads = threads;
+      const auto run = RunOdometry(ShortDemoSequence().output.bag, config);
+      ASSERT_EQ(run.size(), reference.size()) << threads;
+      for (size_t i = 0; i < run.size(); ++i) {
+        EXPECT_EQ(run[i].state.p_world_imu, reference[i].state.p_world_imu) << threads << " " << i;
+        EXPECT_EQ(run[i].state.q_world_imu.coeffs(), reference[i].state.q_world_imu.coeffs());
+        EXPECT_EQ(run[i].state.v_world, reference[i].state.v_world);
+        EXPECT_EQ(run[i].degeneracy.assessment.s_deg, reference[i].degeneracy.assessment.s_deg);
+        EXPECT_EQ(run[i].map_voxels, reference[i].map_voxels);
+        EXPECT_EQ(run[i].gicp, reference[i].gicp);
+        EXPECT_EQ(run[i].point_to_plane, reference[i].point_to_plane);
+        EXPECT_EQ(run[i].angle, reference[i].angle);
+      }
+    }
+  }
+}
+
 // Keeping the targets of points that moved less than the re-association distance, and
 // stopping the rounds once the solve moves no point that far, tracks as a fresh search in
 // every round does (0: the reference); a negative distance is refused.

@@ -235,9 +235,12 @@ TEST(VoxelMapTest, MemoryStaysFlatWhileNewVoxelsStreamThroughAFullMap) {
     const InsertStats st = map.Insert(scan);
     evicted += st.evicted;
     replaced += st.replaced;
-    if (s == 0) bytes_after_first = map.MemoryBytes();
     ASSERT_LE(map.size(), map.capacity());
-    ASSERT_EQ(map.MemoryBytes(), bytes_after_first) << "scan " << s;
+    // Full (the capacity's slots all held) after the second scan; flat from then on.
+    if (s == 2) bytes_after_first = map.MemoryBytes();
+    if (s >= 2) {
+      ASSERT_EQ(map.MemoryBytes(), bytes_after_first) << "scan " << s;
+    }
   }
   EXPECT_EQ(map.size(), 100u);
   EXPECT_EQ(evicted + replaced, 400 * 50 - 100);  // every voxel beyond the capacity went
@@ -323,14 +326,30 @@ TEST(VoxelMapTest, ExportsEveryStoredPoint) {
   EXPECT_EQ(count, 3);
 }
 
-TEST(VoxelMapTest, MemoryEstimateCoversThePreallocatedPool) {
-  VoxelMapParams p = SmallParams(1000, 1 << 12);
-  VoxelMap map(p);
+// The slots' memory grows with the voxels in use, up to the capacity, and then stays.
+TEST(VoxelMapTest, MemoryGrowsWithTheVoxelsUsedUpToTheCapacity) {
+  VoxelMap map(SmallParams(1000, 1 << 12));
   // Per voxel: the record and 20 points, each an offset and a stamp.
-  const std::size_t lower =
-      1000u * (sizeof(Voxel) + 20 * (sizeof(Eigen::Vector3f) + sizeof(std::uint32_t))) + 4096u * 4u;
-  EXPECT_GE(map.MemoryBytes(), lower);
-  EXPECT_LT(map.MemoryBytes(), lower + 100000u);
+  const std::size_t per_voxel =
+      sizeof(Voxel) + 20 * (sizeof(Eigen::Vector3f) + sizeof(std::uint32_t));
+  EXPECT_GE(map.BytesPerVoxel(), per_voxel);
+  EXPECT_LT(map.BytesPerVoxel(), per_voxel + 64);
+  const std::size_t empty = map.MemoryBytes();
+  EXPECT_LT(empty, 4096u * 4u + 1000u);  // the buckets and the object
+  EXPECT_EQ(map.ReservedBytes(), empty + 1000u * map.BytesPerVoxel());
+  // A row of 300 voxels a scan: the scratch of one call holds 300 (key, index) pairs.
+  const std::size_t scratch = 512u * sizeof(std::pair<VoxelKey, std::int32_t>);
+  int created = 0;
+  for (int s = 0; s < 10; ++s) {
+    std::vector<Vector3d> row;
+    for (int i = 0; i < 300; ++i) row.push_back(Vector3d(0.5 * (300 * s + i) + 0.25, 0.1, 0.1));
+    created += map.Insert(row).created;
+    const std::size_t slots = std::min(created, 1000);
+    EXPECT_GE(map.MemoryBytes(), empty + slots * map.BytesPerVoxel()) << s;
+    EXPECT_LE(map.MemoryBytes(), empty + slots * map.BytesPerVoxel() + scratch) << s;
+  }
+  EXPECT_EQ(map.size(), 1000u);
+  EXPECT_LE(map.MemoryBytes(), map.ReservedBytes() + scratch);
 }
 
 }  // namespace
