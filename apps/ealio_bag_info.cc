@@ -4,14 +4,14 @@
 
 #include <gflags/gflags.h>
 
+#include "apps/flags.h"
 #include "io/bag_info.h"
 #include "io/io_error.h"
 
 DEFINE_string(bag, "", "the ROS1 bag (format 2.0) to summarise");
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage("ealio_bag_info --bag PATH");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  ealio::apps::ParseFlags(&argc, &argv, "ealio_bag_info --bag PATH", __FILE__);
   if (FLAGS_bag.empty()) {
     std::fprintf(stderr, "ealio_bag_info: --bag PATH is required\n");
     return 2;

@@ -18,6 +18,7 @@
 
 #include <gflags/gflags.h>
 
+#include "apps/flags.h"
 #include "eval/dead_reckoning.h"
 #include "eval/eval_error.h"
 #include "eval/frames.h"
@@ -104,11 +105,12 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  ealio::apps::ParseFlags(
+      &argc, &argv,
       "the IMU-only bound: a bag's accelerometer integrated with the reference's attitude\n"
       "  ealio_dead_reckon --bag B --ref gt.tum --bias_acc \"bx by bz\" [--axis \"1 0 0\"] "
-      "--out dr.tum");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+      "--out dr.tum",
+      __FILE__);
   try {
     return Run();
   } catch (const eval::EvalError& e) {

@@ -15,6 +15,7 @@
 
 #include <gflags/gflags.h>
 
+#include "apps/flags.h"
 #include "eval/eval_error.h"
 #include "eval/evaluate.h"
 #include "eval/frames.h"
@@ -113,10 +114,11 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  ealio::apps::ParseFlags(
+      &argc, &argv,
       "APE/RPE of an estimated trajectory against ground truth (evo definitions)\n"
-      "  ealio_eval --est trajectory.tum --ref gt.tum [--align se3|sim3|origin|none] --out DIR");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+      "  ealio_eval --est trajectory.tum --ref gt.tum [--align se3|sim3|origin|none] --out DIR",
+      __FILE__);
   try {
     return Run();
   } catch (const eval::EvalError& e) {

@@ -21,6 +21,7 @@
 
 #include <gflags/gflags.h>
 
+#include "apps/flags.h"
 #include "eval/alignment.h"
 #include "eval/association.h"
 #include "eval/eval_error.h"
@@ -168,10 +169,11 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  ealio::apps::ParseFlags(
+      &argc, &argv,
       "map accuracy against the simulated scene's true surfaces\n"
-      "  ealio_map_eval --map RUN/map.pcd --sequence SEQ_DIR [--scans RUN/scans.csv] --out DIR");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+      "  ealio_map_eval --map RUN/map.pcd --sequence SEQ_DIR [--scans RUN/scans.csv] --out DIR",
+      __FILE__);
   try {
     return Run();
   } catch (const eval::EvalError& e) {

@@ -31,6 +31,7 @@
 
 #include <gflags/gflags.h>
 
+#include "apps/flags.h"
 #include "io/bag_reader.h"
 #include "io/bag_writer.h"
 #include "io/io_error.h"
@@ -388,8 +389,8 @@ std::string JudgeCompletedRun(const ealio::lio::RunWriter& writer,
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage("ealio_run --bag B --config C --out DIR [--mode full]");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  ealio::apps::ParseFlags(&argc, &argv, "ealio_run --bag B --config C --out DIR [--mode full]",
+                          __FILE__);
   InstallSignalHandlers();
   ealio::lio::RetainFreedMemory();  // no page faults on every scan's buffers
 

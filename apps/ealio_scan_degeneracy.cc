@@ -24,6 +24,7 @@
 
 #include <gflags/gflags.h>
 
+#include "apps/flags.h"
 #include "degeneracy/map_update_policy.h"
 #include "degeneracy/scan_report.h"
 #include "eval/json_text.h"
@@ -186,10 +187,11 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  ealio::apps::ParseFlags(
+      &argc, &argv,
       "degeneracy scores of a scan sequence at given poses\n"
-      "  ealio_scan_degeneracy --clouds DIR --poses FILE --config C --out DIR [--mode full]");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+      "  ealio_scan_degeneracy --clouds DIR --poses FILE --config C --out DIR [--mode full]",
+      __FILE__);
   try {
     return Run();
   } catch (const UsageError& e) {

@@ -10,6 +10,7 @@
 
 #include <gflags/gflags.h>
 
+#include "apps/flags.h"
 #include "sim/scene_loader.h"
 #include "sim/sequence.h"
 #include "sim/suite.h"
@@ -84,10 +85,10 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
-      "ealio_sim --scene NAME --sensor avia --duration 120 --seed 1 --out DIR\n"
-      "       ealio_sim --suite default --sequence NAME --out DIR");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  ealio::apps::ParseFlags(&argc, &argv,
+                          "ealio_sim --scene NAME --sensor avia --duration 120 --seed 1 --out DIR\n"
+                          "       ealio_sim --suite default --sequence NAME --out DIR",
+                          __FILE__);
   try {
     return Run();
   } catch (const std::exception& e) {

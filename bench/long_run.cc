@@ -25,6 +25,7 @@
 
 #include <gflags/gflags.h>
 
+#include "apps/flags.h"
 #include "core/types.h"
 #include "io/livox_message.h"
 #include "lio/config.h"
@@ -359,11 +360,12 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  ealio::apps::ParseFlags(
+      &argc, &argv,
       "ealio_long_run --scene garden --minutes 60 [--map_capacity N] [--row_seconds 60]\n"
       "       [--out rows.csv] [--max_rss_slope_mb_per_hour X] [--max_time_slope_ms_per_hour Y]\n"
-      "       [--max_quat_error Z]");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+      "       [--max_quat_error Z]",
+      __FILE__);
   ealio::lio::RetainFreedMemory();  // as ealio_run does
   try {
     return Run();

@@ -1,6 +1,7 @@
 #include "mapping/preprocess.h"
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "mapping/covariance.h"
@@ -80,25 +81,14 @@ void EstimateCovariance(const PointGrid& grid, int c, const PreprocessParams& pa
       RegularizeCovariance(AnalyzeCovariance(cov, /*fast=*/true), params.plane_eigenvalues);
 }
 
-// The centroids of the filtered points and their VSCE covariances, into `scan`.
-void DownsampleFiltered(const PreprocessParams& params, ThreadPool* pool, PreprocessedScan* scan) {
-  // Centroids of the occupied cells, in the grid's key order.
-  const PointGrid raw_grid(scan->filtered, params.voxel_size);
-  scan->points = CellCentroids(raw_grid);
+// The centroids of the occupied cells of `grid` (the filtered points'), into `scan`.
+void Downsample(const PointGrid& grid, PreprocessedScan* scan) {
+  scan->points = CellCentroids(grid);
   scan->stats.downsampled = static_cast<int>(scan->points.size());
-
   const std::size_t m = scan->points.size();
   scan->has_covariance.assign(m, 0);
   scan->covariances.assign(m, Eigen::Matrix3d::Identity());
   scan->regularized_covariances.assign(m, Eigen::Matrix3d::Identity());
-  if (!params.estimate_covariance) return;
-  // The neighbours are found through the cells of the raw points, each the home of one
-  // centroid: no grid over the centroids (whose rounding could even move one into the next
-  // cell) is needed. Inside a parallel task this loop runs on the task's thread.
-  ParallelFor(pool, m, kCentroidsPerChunk, [&](std::size_t c) {
-    EstimateCovariance(raw_grid, static_cast<int>(c), params, scan);
-  });
-  for (std::uint8_t has : scan->has_covariance) scan->stats.with_covariance += has;
 }
 
 }  // namespace
@@ -111,14 +101,25 @@ PreprocessedScan Preprocess(const std::vector<Eigen::Vector3d>& points_sensor,
   scan.stats.input = static_cast<int>(points_sensor.size());
   scan.filtered = Filter(points_sensor, params, &scan.stats);
   scan.stats.filtered = static_cast<int>(scan.filtered.size());
-  // Building the grid is the sequential part: the other task gets the second thread.
+  // Building a grid is sequential work: the other task gets the second thread.
+  std::optional<PointGrid> raw_grid;
   ParallelFor(pool, alongside ? 2 : 1, 1, [&](std::size_t task) {
     if (task == 0) {
-      DownsampleFiltered(params, pool, &scan);
+      raw_grid.emplace(scan.filtered, params.voxel_size);
+      Downsample(*raw_grid, &scan);
     } else {
       alongside(scan.filtered);
     }
   });
+  if (params.estimate_covariance) {
+    // The neighbours are found through the cells of the raw points, each the home of one
+    // centroid: no grid over the centroids (whose rounding could even move one into the
+    // next cell) is needed.
+    ParallelFor(pool, scan.points.size(), kCentroidsPerChunk, [&](std::size_t c) {
+      EstimateCovariance(*raw_grid, static_cast<int>(c), params, &scan);
+    });
+    for (std::uint8_t has : scan.has_covariance) scan.stats.with_covariance += has;
+  }
   return scan;
 }
 
