@@ -436,6 +436,54 @@ SolveReport SlidingWindowEstimator::LidarTermsAt(const BodyScan& scan, const map
   return report;
 }
 
+SolveReport SlidingWindowEstimator::RegisterAt(const BodyScan& scan, const mapping::VoxelMap& map,
+                                               int max_rounds,
+                                               Eigen::Isometry3d* T_world_body) const {
+  SolveReport report;
+  if (map.empty()) return report;
+  State s;
+  s.time = scan.time;
+  SetPose(T_world_body->translation(), Eigen::Quaterniond(T_world_body->linear()).normalized(),
+          s.pose);
+  double scan_radius = 0.0;
+  for (const Eigen::Vector3d& p : scan.points) scan_radius = std::max(scan_radius, p.norm());
+  std::vector<PointMatch> matches(scan.points.size());
+  factors::PoseManifold manifold;
+  const EstimatorParams& e = params_.estimator;
+  std::unique_ptr<LidarTerms> terms;
+  for (int round = 0; round < max_rounds; ++round) {
+    terms = Associate(scan, map, s, &matches);
+    if (terms->position_count() < e.min_correspondences) return SolveReport();
+    ceres::Problem problem(BorrowingProblemOptions());
+    problem.AddParameterBlock(s.pose, kPoseSize, &manifold);
+    terms->AddAllTo(&problem, s.pose, e);
+    ceres::Solver::Options options;
+    options.linear_solver_type = ceres::DENSE_QR;  // one 6-DoF block
+    options.max_num_iterations = e.solver_iterations;
+    options.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    const std::vector<double> backup(s.pose, s.pose + kPoseSize);
+    ceres::Solve(options, &problem, &summary);
+    report.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    if (!summary.IsSolutionUsable()) {
+      report.solver_ok = false;
+      std::copy(backup.begin(), backup.end(), s.pose);
+      break;
+    }
+    if (MaxPointShift(backup.data(), s.pose, scan_radius) < e.reassociation_distance) break;
+  }
+  ceres::Problem problem(BorrowingProblemOptions());
+  problem.AddParameterBlock(s.pose, kPoseSize, &manifold);
+  terms->AddAllTo(&problem, s.pose, e);
+  report.lidar_used = true;
+  terms->CountInto(&report);
+  report.hessian =
+      factors::ComputeLidarHessian(problem, s.pose, terms->ids, DegeneracyHessianOptions());
+  T_world_body->linear() = PoseRotation(s.pose).normalized().toRotationMatrix();
+  T_world_body->translation() = PosePosition(s.pose);
+  return report;
+}
+
 void SlidingWindowEstimator::MaskWeakDirections(ceres::Problem* problem, State* newest,
                                                 LidarTerms* terms, SolveReport* report) const {
   report->weak_directions.clear();

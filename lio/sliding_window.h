@@ -91,6 +91,14 @@ class SlidingWindowEstimator {
   SolveReport LidarTermsAt(const BodyScan& scan, const mapping::VoxelMap& map,
                            const Eigen::Isometry3d& T_world_body) const;
 
+  // The LiDAR alone: `scan` registered against `map` from *T_world_body (no IMU, no window),
+  // in association and solve rounds as AddScan runs them, until a solve moves no point as far
+  // as the re-association distance or after `max_rounds`. *T_world_body becomes the result.
+  // The report is AddScan's for the last round (counts, iterations, Hessian at the result);
+  // lidar_used is false, and the pose unchanged, below estimator.min_correspondences.
+  SolveReport RegisterAt(const BodyScan& scan, const mapping::VoxelMap& map, int max_rounds,
+                         Eigen::Isometry3d* T_world_body) const;
+
  private:
   struct State {
     double time = 0.0;
