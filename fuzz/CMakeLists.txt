@@ -6,6 +6,7 @@ set(EALIO_FUZZ_LIBS_fuzz_bag_reader ealio::io ealio::lio)
 set(EALIO_FUZZ_LIBS_fuzz_pointcloud2 ealio::io)
 set(EALIO_FUZZ_LIBS_fuzz_livox ealio::io)
 set(EALIO_FUZZ_LIBS_fuzz_config ealio::lio)
+set(EALIO_FUZZ_LIBS_fuzz_ply ealio::io)
 
 file(GLOB _fuzzers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cc")
 foreach(_src IN LISTS _fuzzers)

@@ -1,5 +1,6 @@
 #include "io/ply.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -145,8 +146,18 @@ std::vector<PcdPoint> ReadPly(const std::string& path) {
   if (!in) throw IoError(IoErrorCode::kFileMissing, "cannot open PLY '" + path + "'");
   const PlyHeader h = ReadHeader(in, path);
   const FieldIndex fields = IndexFields(h, path);
+  // The header's count is checked against the file before anything is allocated for it: a
+  // corrupt count must not ask for gigabytes.
+  const std::streamoff body_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto body_bytes = static_cast<std::size_t>(in.tellg() - body_start);
+  in.seekg(body_start);
+  if (h.binary && h.vertices > body_bytes / h.stride) {
+    Truncated(path, body_bytes / h.stride, h.vertices);
+  }
   std::vector<PcdPoint> out;
-  out.reserve(h.vertices);
+  // An ASCII vertex takes two bytes a property at least ("0 ").
+  out.reserve(std::min(h.vertices, body_bytes / (2 * h.properties.size())));
   std::vector<double> values(h.properties.size());
   std::vector<char> record(h.stride);
   for (std::size_t v = 0; v < h.vertices; ++v) {

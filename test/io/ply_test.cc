@@ -97,6 +97,10 @@ TEST(Ply, BadInputIsOneClearError) {
             IoErrorCode::kBadFormat);  // no end_header
   EXPECT_EQ(code_of("ply\nformat ascii 1.0\nelement vertex 1\nproperty half x\nend_header\n"),
             IoErrorCode::kBadFormat);
+  // A corrupt count asks for no memory: it is checked against the file first.
+  std::string huge = BinaryPly(5, 5);
+  huge.replace(huge.find("vertex 5"), 8, "vertex 99999999999");
+  EXPECT_EQ(code_of(huge), IoErrorCode::kTruncated);
   try {
     ReadPly(testing::TempPath("missing.ply"));
     ADD_FAILURE() << "no error for a missing file";
