@@ -6,12 +6,11 @@
 //   ealio_scan_degeneracy --clouds DIR --poses FILE --config C --out DIR [--mode full]
 //                         [--fov_deg 360]
 //
-// DIR holds one PCD per scan (x y z in the LiDAR frame, motion-corrected), taken in file-name
-// order; FILE gives one pose per scan in that order (T_world_lidar; TUM, KITTI or
-// "index time 3x4" lines). Writes <out>/scan_degeneracy.csv (a row per scan) and
-// <out>/summary.json (the scores' distribution) and prints the summary. Exits 1 with one
-// message on bad input (a missing or corrupt cloud or pose file, counts that differ), 2 on bad
-// arguments or config.
+// DIR holds one PCD or PLY file per scan (x y z in the LiDAR frame, motion-corrected), taken in
+// file-name order; FILE gives one pose per scan in that order (T_world_lidar; TUM, KITTI or "index
+// time 3x4" lines). Writes <out>/scan_degeneracy.csv (a row per scan) and <out>/summary.json (the
+// scores' distribution) and prints the summary. Exits 1 with one message on bad input (a missing or
+// corrupt cloud or pose file, counts that differ), 2 on bad arguments or config.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -30,11 +29,12 @@
 #include "eval/json_text.h"
 #include "io/io_error.h"
 #include "io/pcd.h"
+#include "io/ply.h"
 #include "io/trajectory.h"
 #include "lio/config.h"
 #include "lio/pose_degeneracy.h"
 
-DEFINE_string(clouds, "", "folder of the scans' PCD files, taken in file-name order");
+DEFINE_string(clouds, "", "folder of the scans' PCD or PLY files, taken in file-name order");
 DEFINE_string(poses, "", "one T_world_lidar per scan: TUM, KITTI or 'index time 3x4' lines");
 DEFINE_string(config, "", "YAML configuration (config/*.yaml): preprocessing, map, scores");
 DEFINE_string(mode, "full", "baseline, angle or full: which residuals the Hessian holds");
@@ -65,10 +65,12 @@ std::vector<std::string> CloudFiles(const std::string& dir) {
   if (!fs::is_directory(dir)) throw InputError("--clouds '" + dir + "' is not a folder");
   std::vector<std::string> files;
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-    if (e.is_regular_file() && e.path().extension() == ".pcd") files.push_back(e.path().string());
+    if (e.is_regular_file() && io::IsCloudFile(e.path().string())) {
+      files.push_back(e.path().string());
+    }
   }
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw InputError("--clouds '" + dir + "' holds no .pcd file");
+  if (files.empty()) throw InputError("--clouds '" + dir + "' holds no .pcd or .ply file");
   return files;
 }
 
@@ -76,7 +78,7 @@ std::vector<std::string> CloudFiles(const std::string& dir) {
 std::vector<Eigen::Vector3d> ReadPoints(const std::string& path, double fov_deg) {
   const double half = 0.5 * fov_deg * M_PI / 180.0;
   std::vector<Eigen::Vector3d> points;
-  for (const io::PcdPoint& p : io::ReadPcd(path)) {
+  for (const io::PcdPoint& p : io::ReadCloudFile(path)) {
     if (fov_deg < 360.0 && std::abs(std::atan2(p.p.y(), p.p.x())) > half) continue;
     points.push_back(p.p.cast<double>());
   }

@@ -1,8 +1,10 @@
 #include "io/ply.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -178,6 +180,29 @@ std::vector<PcdPoint> ReadPly(const std::string& path) {
     out.push_back(PointOf(values, fields));
   }
   return out;
+}
+
+namespace {
+
+std::string LowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace
+
+bool IsCloudFile(const std::string& path) {
+  const std::string ext = LowerExtension(path);
+  return ext == ".pcd" || ext == ".ply";
+}
+
+std::vector<PcdPoint> ReadCloudFile(const std::string& path) {
+  const std::string ext = LowerExtension(path);
+  if (ext == ".pcd") return ReadPcd(path);
+  if (ext == ".ply") return ReadPly(path);
+  throw IoError(IoErrorCode::kBadFormat,
+                "'" + path + "' is no point-cloud file (expected .pcd or .ply)");
 }
 
 }  // namespace ealio::io

@@ -16,4 +16,10 @@ namespace ealio::io {
 // (the body ends before the header's vertex count).
 std::vector<PcdPoint> ReadPly(const std::string& path);
 
+// Whether `path` names a point-cloud file these readers take: .pcd or .ply (any case).
+bool IsCloudFile(const std::string& path);
+
+// ReadPcd or ReadPly by the file's extension; IoError(kBadFormat) for another extension.
+std::vector<PcdPoint> ReadCloudFile(const std::string& path);
+
 }  // namespace ealio::io

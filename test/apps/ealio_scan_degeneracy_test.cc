@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -108,6 +109,29 @@ TEST(EalioScanDegeneracy, ScoresEveryScanAfterTheFirst) {
   fs::remove_all(dir);
 }
 
+// The same scans as ASCII PLY files (nine digits: every float exactly) score as the PCDs do.
+TEST(EalioScanDegeneracy, PlyScansScoreAsThePcdOnes) {
+  const std::string dir = TempDir("ply");
+  WriteRoomSequence(dir);
+  ASSERT_EQ(Score(dir).exit_code, 0);
+  const std::string from_pcd = ReadAll(dir + "/out/scan_degeneracy.csv");
+  for (int i = 0; i < 5; ++i) {
+    const std::string pcd = dir + "/clouds/scan_" + std::to_string(i) + ".pcd";
+    const std::vector<io::PcdPoint> cloud = io::ReadPcd(pcd);
+    std::ofstream ply(dir + "/clouds/scan_" + std::to_string(i) + ".PLY");
+    ply << "ply\nformat ascii 1.0\nelement vertex " << cloud.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    ply << std::setprecision(9);
+    for (const io::PcdPoint& q : cloud) ply << q.p.x() << " " << q.p.y() << " " << q.p.z() << "\n";
+    ply.close();
+    fs::remove(pcd);
+  }
+  const CommandResult r = Score(dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadAll(dir + "/out/scan_degeneracy.csv"), from_pcd);
+  fs::remove_all(dir);
+}
+
 // A block whose largest singular value is below degeneracy.epsilon has an infinite kappa,
 // which JSON cannot hold: summary.json gives null (the other tools' convention), the CSV "inf".
 TEST(EalioScanDegeneracy, AnInfiniteKappaIsNullInTheSummary) {
@@ -162,7 +186,7 @@ TEST(EalioScanDegeneracy, BadInputGivesOneClearMessage) {
   fs::create_directories(dir + "/clouds");
   r = Score(dir);
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("holds no .pcd file"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("holds no .pcd or .ply file"), std::string::npos) << r.output;
   fs::remove_all(dir);
 }
 

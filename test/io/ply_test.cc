@@ -109,5 +109,25 @@ TEST(Ply, BadInputIsOneClearError) {
   }
 }
 
+TEST(CloudFile, PicksTheReaderByTheExtension) {
+  EXPECT_TRUE(IsCloudFile("a/scan_000.pcd"));
+  EXPECT_TRUE(IsCloudFile("scan.PLY"));
+  EXPECT_FALSE(IsCloudFile("times.txt"));
+  EXPECT_FALSE(IsCloudFile("ply"));
+  const std::string ply = testing::TempPath("pick.ply");
+  WriteText(ply, BinaryPly(2, 2));
+  EXPECT_EQ(ReadCloudFile(ply).size(), 2u);
+  const std::string pcd = testing::TempPath("pick.pcd");
+  WritePcd(pcd, std::vector<PcdPoint>(3));
+  EXPECT_EQ(ReadCloudFile(pcd).size(), 3u);
+  try {
+    ReadCloudFile(testing::TempPath("scan.bin"));
+    ADD_FAILURE() << "a .bin file was read";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.code(), IoErrorCode::kBadFormat);
+    EXPECT_NE(std::string(e.what()).find("expected .pcd or .ply"), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace ealio::io
