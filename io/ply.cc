@@ -150,10 +150,13 @@ std::vector<PcdPoint> ReadPly(const std::string& path) {
   const FieldIndex fields = IndexFields(h, path);
   // The header's count is checked against the file before anything is allocated for it: a
   // corrupt count must not ask for gigabytes.
+  in.clear();  // a header that ends the file leaves eofbit set
   const std::streamoff body_start = in.tellg();
   in.seekg(0, std::ios::end);
-  const auto body_bytes = static_cast<std::size_t>(in.tellg() - body_start);
-  in.seekg(body_start);
+  const std::streamoff end = in.tellg();
+  const std::size_t body_bytes =
+      body_start >= 0 && end >= body_start ? static_cast<std::size_t>(end - body_start) : 0;
+  in.seekg(body_start >= 0 ? body_start : 0);
   if (h.binary && h.vertices > body_bytes / h.stride) {
     Truncated(path, body_bytes / h.stride, h.vertices);
   }

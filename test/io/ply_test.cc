@@ -101,6 +101,9 @@ TEST(Ply, BadInputIsOneClearError) {
   std::string huge = BinaryPly(5, 5);
   huge.replace(huge.find("vertex 5"), 8, "vertex 99999999999");
   EXPECT_EQ(code_of(huge), IoErrorCode::kTruncated);
+  EXPECT_EQ(code_of("ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\n"
+                    "property float y\nproperty float z\nend_header"),
+            IoErrorCode::kTruncated);  // the header ends the file
   try {
     ReadPly(testing::TempPath("missing.ply"));
     ADD_FAILURE() << "no error for a missing file";
