@@ -59,17 +59,23 @@ class ThreadPool {
   bool stop_ = false;
 };
 
+// ThreadPool::ForChunks over `pool`; without a pool, the same chunks in order on the caller.
+template <class Body>
+void ForChunks(ThreadPool* pool, std::size_t n, std::size_t grain, Body&& body) {
+  if (pool != nullptr) {
+    pool->ForChunks(n, grain, body);
+    return;
+  }
+  const std::size_t g = grain > 0 ? grain : 1;
+  for (std::size_t begin = 0; begin < n; begin += g) body(begin, begin + g < n ? begin + g : n);
+}
+
 // body(i) for every i in [0, n), over `pool` (inline when pool is null), in chunks of `grain`.
 template <class Body>
 void ParallelFor(ThreadPool* pool, std::size_t n, std::size_t grain, Body&& body) {
-  const auto chunk = [&body](std::size_t begin, std::size_t end) {
+  ForChunks(pool, n, grain, [&body](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) body(i);
-  };
-  if (pool == nullptr) {
-    chunk(0, n);
-    return;
-  }
-  pool->ForChunks(n, grain, chunk);
+  });
 }
 
 }  // namespace ealio

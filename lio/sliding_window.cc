@@ -41,6 +41,17 @@ double MaxPointShift(const double* before, const double* after, double radius) {
   return (PosePosition(after) - PosePosition(before)).norm() + angle * radius;
 }
 
+// How far from the body the scan reaches (for MaxPointShift).
+double ScanRadius(const BodyScan& scan) {
+  double radius = 0.0;
+  for (const Eigen::Vector3d& p : scan.points) radius = std::max(radius, p.norm());
+  return radius;
+}
+
+void SetPoseFrom(const Eigen::Isometry3d& T, double* pose) {
+  SetPose(T.translation(), Eigen::Quaterniond(T.linear()).normalized(), pose);
+}
+
 // Scan points per chunk of the parallel association (about 150 us of searches).
 constexpr std::size_t kPointsPerChunk = 128;
 
@@ -87,6 +98,13 @@ struct SlidingWindowEstimator::LidarTerms {
     AddTo(problem, pose, point_to_plane, e.point_to_plane_loss, &ids.point_to_plane);
     AddTo(problem, pose, angle, e.angle_loss, &ids.angle);
     AddTo(problem, pose, angle_cross, e.angle_loss, &ids.angle);
+  }
+
+  // The problem of these terms alone on `pose` (no IMU, no window).
+  void MakePoseOnlyProblem(ceres::Problem* problem, double* pose, ceres::Manifold* manifold,
+                           const EstimatorParams& e) {
+    problem->AddParameterBlock(pose, kPoseSize, manifold);
+    AddAllTo(problem, pose, e);
   }
 
   // The correspondence counts of a report.
@@ -222,8 +240,7 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
   SolveReport report;
   std::unique_ptr<LidarTerms> terms;
   std::vector<PointMatch> matches(scan.points.size());
-  double scan_radius = 0.0;
-  for (const Eigen::Vector3d& p : scan.points) scan_radius = std::max(scan_radius, p.norm());
+  const double scan_radius = ScanRadius(scan);
   const int rounds = map.empty() ? 1 : std::max(1, params_.estimator.outer_iterations);
   for (int round = 0; round < rounds; ++round) {
     auto t0 = std::chrono::steady_clock::now();
@@ -271,16 +288,9 @@ std::unique_ptr<SlidingWindowEstimator::LidarTerms> SlidingWindowEstimator::Asso
   const mapping::CorrespondenceSearch search(map, params_.correspondence);
   const std::size_t n = scan.points.size();
   std::vector<TermLists> parts(ThreadPool::NumChunks(n, kPointsPerChunk));
-  const auto associate_chunk = [&](std::size_t begin, std::size_t end) {
+  ForChunks(pool_, n, kPointsPerChunk, [&](std::size_t begin, std::size_t end) {
     AssociateRange(scan, search, R, t, begin, end, matches, &parts[begin / kPointsPerChunk]);
-  };
-  if (pool_ == nullptr) {
-    for (std::size_t c = 0; c < parts.size(); ++c) {
-      associate_chunk(c * kPointsPerChunk, std::min(n, (c + 1) * kPointsPerChunk));
-    }
-  } else {
-    pool_->ForChunks(n, kPointsPerChunk, associate_chunk);
-  }
+  });
   auto terms = std::make_unique<LidarTerms>();
   for (const TermLists& part : parts) part.AppendTo(terms.get());
   return terms;
@@ -420,20 +430,23 @@ SolveReport SlidingWindowEstimator::LidarTermsAt(const BodyScan& scan, const map
   if (map.empty()) return report;
   State s;
   s.time = scan.time;
-  SetPose(T_world_body.translation(), Eigen::Quaterniond(T_world_body.linear()).normalized(),
-          s.pose);
+  SetPoseFrom(T_world_body, s.pose);
   std::vector<PointMatch> matches(scan.points.size());
   std::unique_ptr<LidarTerms> terms = Associate(scan, map, s, &matches);
   if (terms->position_count() < params_.estimator.min_correspondences) return report;
+  ReportTermsAt(terms.get(), s.pose, &report);
+  return report;
+}
+
+void SlidingWindowEstimator::ReportTermsAt(LidarTerms* terms, double* pose,
+                                           SolveReport* report) const {
   ceres::Problem problem(BorrowingProblemOptions());
   factors::PoseManifold manifold;
-  problem.AddParameterBlock(s.pose, kPoseSize, &manifold);
-  terms->AddAllTo(&problem, s.pose, params_.estimator);
-  report.lidar_used = true;
-  terms->CountInto(&report);
-  report.hessian =
-      factors::ComputeLidarHessian(problem, s.pose, terms->ids, DegeneracyHessianOptions());
-  return report;
+  terms->MakePoseOnlyProblem(&problem, pose, &manifold, params_.estimator);
+  report->lidar_used = true;
+  terms->CountInto(report);
+  report->hessian =
+      factors::ComputeLidarHessian(problem, pose, terms->ids, DegeneracyHessianOptions());
 }
 
 SolveReport SlidingWindowEstimator::RegisterAt(const BodyScan& scan, const mapping::VoxelMap& map,
@@ -443,10 +456,8 @@ SolveReport SlidingWindowEstimator::RegisterAt(const BodyScan& scan, const mappi
   if (map.empty()) return report;
   State s;
   s.time = scan.time;
-  SetPose(T_world_body->translation(), Eigen::Quaterniond(T_world_body->linear()).normalized(),
-          s.pose);
-  double scan_radius = 0.0;
-  for (const Eigen::Vector3d& p : scan.points) scan_radius = std::max(scan_radius, p.norm());
+  SetPoseFrom(*T_world_body, s.pose);
+  const double scan_radius = ScanRadius(scan);
   std::vector<PointMatch> matches(scan.points.size());
   factors::PoseManifold manifold;
   const EstimatorParams& e = params_.estimator;
@@ -455,8 +466,7 @@ SolveReport SlidingWindowEstimator::RegisterAt(const BodyScan& scan, const mappi
     terms = Associate(scan, map, s, &matches);
     if (terms->position_count() < e.min_correspondences) return SolveReport();
     ceres::Problem problem(BorrowingProblemOptions());
-    problem.AddParameterBlock(s.pose, kPoseSize, &manifold);
-    terms->AddAllTo(&problem, s.pose, e);
+    terms->MakePoseOnlyProblem(&problem, s.pose, &manifold, e);
     ceres::Solver::Options options;
     options.linear_solver_type = ceres::DENSE_QR;  // one 6-DoF block
     options.max_num_iterations = e.solver_iterations;
@@ -472,13 +482,7 @@ SolveReport SlidingWindowEstimator::RegisterAt(const BodyScan& scan, const mappi
     }
     if (MaxPointShift(backup.data(), s.pose, scan_radius) < e.reassociation_distance) break;
   }
-  ceres::Problem problem(BorrowingProblemOptions());
-  problem.AddParameterBlock(s.pose, kPoseSize, &manifold);
-  terms->AddAllTo(&problem, s.pose, e);
-  report.lidar_used = true;
-  terms->CountInto(&report);
-  report.hessian =
-      factors::ComputeLidarHessian(problem, s.pose, terms->ids, DegeneracyHessianOptions());
+  ReportTermsAt(terms.get(), s.pose, &report);
   T_world_body->linear() = PoseRotation(s.pose).normalized().toRotationMatrix();
   T_world_body->translation() = PosePosition(s.pose);
   return report;

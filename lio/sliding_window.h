@@ -125,10 +125,13 @@ class SlidingWindowEstimator {
   // the LiDAR Hessian off the solved problem.
   bool Solve(State* newest, LidarTerms* terms, bool last_round, double scan_radius,
              SolveReport* report);
-  // Masks the translation directions the terms hardly constrain at the current pose (when
-  // estimator.weak_directions is enabled) and records them in the report.
+  // The counts and the degeneracy Hessian of `terms` at `pose` alone, into the report
+  // (lidar_used set): what LidarTermsAt and RegisterAt report.
+  void ReportTermsAt(LidarTerms* terms, double* pose, SolveReport* report) const;
   // The options the degeneracy stage reads the solved Hessian with, for this mode.
   factors::LidarHessianOptions DegeneracyHessianOptions() const;
+  // Masks the translation directions the terms hardly constrain at the current pose (when
+  // estimator.weak_directions is enabled) and records them in the report.
   void MaskWeakDirections(ceres::Problem* problem, State* newest, LidarTerms* terms,
                           SolveReport* report) const;
   // The parameter blocks of the IMU factor from a to b (the gravity tilt last, when estimated).

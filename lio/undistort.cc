@@ -124,7 +124,7 @@ std::vector<Eigen::Vector3d> UndistortScan(const LidarScan& scan, const ImuPropa
   std::vector<Eigen::Vector3d> out(scan.points.size());
   // Each chunk walks the IMU steps with its own cursor: a pose depends on its time alone, so
   // the chunks give the points of one walk over the whole scan.
-  const auto undistort_chunk = [&](std::size_t begin, std::size_t end) {
+  ForChunks(pool, out.size(), kPointsPerChunk, [&](std::size_t begin, std::size_t end) {
     ImuPropagation::Cursor cursor(motion);
     // Points share a few distinct times per integration step; reuse the relative pose.
     double cached_time = -1e300;
@@ -142,12 +142,7 @@ std::vector<Eigen::Vector3d> UndistortScan(const LidarScan& scan, const ImuPropa
       }
       out[i] = R_end_imu * (R_il * pt.p_lidar.cast<double>() + t_il) + t_end_imu;
     }
-  };
-  if (pool == nullptr) {
-    undistort_chunk(0, out.size());
-  } else {
-    pool->ForChunks(out.size(), kPointsPerChunk, undistort_chunk);
-  }
+  });
   return out;
 }
 

@@ -255,9 +255,7 @@ std::size_t VoxelMap::MemoryBytes() const {
 }
 
 std::size_t VoxelMap::ReservedBytes() const {
-  return sizeof(*this) + buckets_.capacity() * sizeof(std::int32_t) +
-         scratch_.capacity() * sizeof(scratch_[0]) +
-         static_cast<std::size_t>(params_.capacity) * BytesPerVoxel();
+  return MemoryBytes() + (capacity() - voxels_.size()) * BytesPerVoxel();
 }
 
 }  // namespace ealio::mapping

@@ -23,13 +23,7 @@ Eigen::Isometry3d PoseAt(const Eigen::Vector3d& p, double yaw) {
   return T;
 }
 
-// The world's points as the LiDAR at `T_world_lidar` sees them.
-std::vector<Eigen::Vector3d> SeenFrom(const std::vector<Eigen::Vector3d>& world,
-                                      const Eigen::Isometry3d& T_world_lidar) {
-  std::vector<Eigen::Vector3d> out;
-  for (const Eigen::Vector3d& p : world) out.push_back(T_world_lidar.inverse() * p);
-  return out;
-}
+using mapping::test::SeenFrom;
 
 // Scans of `world` from `start` on, each 0.17 m and 0.05 rad on from the last; the last
 // scan's result. The map needs a few scans of 0.5 m centroids before planes fit in it.

@@ -14,12 +14,7 @@
 namespace ealio::lio {
 namespace {
 
-std::vector<Eigen::Vector3d> SeenFrom(const std::vector<Eigen::Vector3d>& world,
-                                      const Eigen::Isometry3d& T_world_body) {
-  std::vector<Eigen::Vector3d> out;
-  for (const Eigen::Vector3d& p : world) out.push_back(T_world_body.inverse() * p);
-  return out;
-}
+using mapping::test::SeenFrom;
 
 OdometryParams ParamsFor(Mode mode) {
   OdometryParams params;

@@ -81,4 +81,14 @@ inline std::vector<Eigen::Vector3d> RoomPoints(const Eigen::Vector3d& size, doub
   return out;
 }
 
+// The world's points as a sensor at `T_world_sensor` sees them.
+inline std::vector<Eigen::Vector3d> SeenFrom(const std::vector<Eigen::Vector3d>& world,
+                                             const Eigen::Isometry3d& T_world_sensor) {
+  const Eigen::Isometry3d T_sensor_world = T_world_sensor.inverse();
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(world.size());
+  for (const Eigen::Vector3d& p : world) out.push_back(T_sensor_world * p);
+  return out;
+}
+
 }  // namespace ealio::mapping::test
