@@ -105,6 +105,10 @@ estimator:
   max_gicp_distance: 1.0         # m
   max_normal_angle_deg: 30.0     # scan vs map normal for an angle residual
   min_correspondences: 50        # point-to-plane + GICP matches (not angle) a scan needs
+  register_start_scans: false    # false: the IMU alone carries the 5 scans that build the first
+                                 # map (registered against one to four scans, they took up its
+                                 # tilt; docs/results.md); true: they are registered too
+  assess_start_scans: true       # the map gate judges them at the IMU's pose
   init_position_sigma: 1.0e-3    # m, the first state's prior
   init_attitude_sigma: 1.0e-2    # rad, roll and pitch (from the still start's gravity)
   init_yaw_sigma: 1.0e-3         # rad; the yaw is a gauge freedom, fixed at 0

@@ -151,6 +151,8 @@ void ReadEstimator(YamlReader& r, OdometryParams* p) {
   r.Read("estimator.max_gicp_distance", &e.max_gicp_distance);
   r.Read("estimator.max_normal_angle_deg", &e.max_normal_angle_deg);
   r.Read("estimator.min_correspondences", &e.min_correspondences);
+  r.Read("estimator.register_start_scans", &e.register_start_scans);
+  r.Read("estimator.assess_start_scans", &e.assess_start_scans);
   r.Read("estimator.init_position_sigma", &e.init_position_sigma);
   r.Read("estimator.init_attitude_sigma", &e.init_attitude_sigma);
   r.Read("estimator.init_yaw_sigma", &e.init_yaw_sigma);

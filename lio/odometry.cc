@@ -257,6 +257,7 @@ void Odometry::Restart(const NavState& state, DivergenceReason reason, const std
   estimator_.Restart(state, params_.guard.reset_velocity_sigma);
   guard_.Reset();
   bootstrap_scans_ = 0;
+  restarted_ = true;
   consecutive_gated_ = 0;
   lidar_lost_scans_ = 0;
   last_lidar_state_.reset();
@@ -329,8 +330,11 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
                          " non-finite points dropped");
   }
 
-  SolveReport report =
-      estimator_.AddScan(motion.preintegration(), motion.end(), prepared.body, map_, e.still);
+  const bool register_scan =
+      params_.estimator.register_start_scans || restarted_ || start_scans_ >= kBootstrapScans;
+  start_scans_ = std::min(start_scans_ + 1, kBootstrapScans);
+  SolveReport report = estimator_.AddScan(motion.preintegration(), motion.end(), prepared.body,
+                                          map_, e.still, register_scan);
   e.weak_directions = static_cast<int>(report.weak_directions.size());
   e.state = estimator_.Latest();
   e.gravity_world = estimator_.Gravity();
@@ -358,6 +362,8 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
     e.degeneracy.assessment = degeneracy::AssessDegeneracy(
         report.hessian.hessian, report.hessian.mean_angle_residual, params_.degeneracy);
     e.has_degeneracy = true;
+  } else if (!register_scan && params_.estimator.assess_start_scans && !map_.empty()) {
+    AssessAtPrediction(prepared.body, &e);
   }
   e.timings.degeneracy = MsSince(t0) + report.hessian_ms;
 
@@ -374,6 +380,17 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   e.timings.map = MsSince(t0);
   e.timings.total = MsSince(t_start);
   return e;
+}
+
+void Odometry::AssessAtPrediction(const BodyScan& body, Estimate* e) const {
+  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  T_world_body.linear() = e->state.q_world_imu.toRotationMatrix();
+  T_world_body.translation() = e->state.p_world_imu;
+  const SolveReport terms = estimator_.LidarTermsAt(body, map_, T_world_body);
+  if (!terms.lidar_used) return;
+  e->degeneracy.assessment = degeneracy::AssessDegeneracy(
+      terms.hessian.hessian, terms.hessian.mean_angle_residual, params_.degeneracy);
+  e->has_degeneracy = true;
 }
 
 int Odometry::WithholdDependentPoints(const BodyScan& body, const Eigen::Matrix3d& R,

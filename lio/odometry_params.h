@@ -65,6 +65,15 @@ struct EstimatorParams {
   // Below this many point-to-plane and GICP correspondences (angle residuals constrain no
   // position and do not count) the scan is not used (IMU only) and is reported.
   int min_correspondences = 50;
+  // Whether the scans that build the first map (the bootstrap) are registered against it.
+  // Matched to a map of one to four downsampled scans (few planes, no covariances) they pick up
+  // its tilt, 0.1-0.3 deg, and keep it for the whole run; the IMU alone carries them over the
+  // bootstrap's 0.5 s within millimetres. A restart's bootstrap is registered either way: its
+  // velocity is not known from a still start.
+  bool register_start_scans = false;
+  // Start scans the IMU alone carries are assessed at their predicted pose, so that the map
+  // gate (mode full) judges them as it judges registered ones.
+  bool assess_start_scans = true;
   // Initial prior (standard deviations) on the first state.
   double init_position_sigma = 1e-3;   // m
   double init_attitude_sigma = 1e-2;   // rad, roll and pitch from gravity

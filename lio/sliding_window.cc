@@ -223,7 +223,8 @@ NavState SlidingWindowEstimator::Latest() const {
 
 SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration,
                                             const NavState& predicted, const BodyScan& scan,
-                                            const mapping::VoxelMap& map, bool still) {
+                                            const mapping::VoxelMap& map, bool still,
+                                            bool use_lidar) {
   if (window_.empty()) throw std::logic_error("SlidingWindowEstimator: not initialised");
   State& s = window_.emplace_back();
   s.time = scan.time;
@@ -241,10 +242,11 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
   std::unique_ptr<LidarTerms> terms;
   std::vector<PointMatch> matches(scan.points.size());
   const double scan_radius = ScanRadius(scan);
-  const int rounds = map.empty() ? 1 : std::max(1, params_.estimator.outer_iterations);
+  const bool lidar = use_lidar && !map.empty();
+  const int rounds = lidar ? std::max(1, params_.estimator.outer_iterations) : 1;
   for (int round = 0; round < rounds; ++round) {
     auto t0 = std::chrono::steady_clock::now();
-    terms = map.empty() ? nullptr : Associate(scan, map, s, &matches);
+    terms = lidar ? Associate(scan, map, s, &matches) : nullptr;
     report.associate_ms += MsSince(t0);
     if (terms && terms->position_count() < params_.estimator.min_correspondences) terms.reset();
     const bool last = !terms || round + 1 == rounds;

@@ -81,7 +81,8 @@ class SlidingWindowEstimator {
   // `still`: the IMU showed the platform at rest over the interval (lio/zero_velocity.h); the
   // new state's velocity then gets a zero-velocity factor of `zero_velocity_sigma` (m/s).
   SolveReport AddScan(const Preintegration& preintegration, const NavState& predicted,
-                      const BodyScan& scan, const mapping::VoxelMap& map, bool still = false);
+                      const BodyScan& scan, const mapping::VoxelMap& map, bool still = false,
+                      bool use_lidar = true);
 
   // The LiDAR terms of `scan` against `map` with the body at `T_world_body`: one association
   // and no solve, so the degeneracy stage can read scans whose poses are given (a recording's

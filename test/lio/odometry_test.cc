@@ -27,8 +27,8 @@ double ApeRmse(const std::vector<Estimate>& estimates) {
 
 class OdometryModes : public ::testing::TestWithParam<Mode> {};
 
-// Every mode tracks the short demo: one estimate per scan after initialisation, LiDAR used,
-// and an APE well below the demo's bound of 0.10 m.
+// Every mode tracks the short demo: one estimate per scan after initialisation, LiDAR used
+// after the bootstrap, and an APE well below the demo's bound of 0.10 m.
 TEST_P(OdometryModes, TracksTheShortDemoSequence) {
   Config config = SimConfig();
   ApplyMode(GetParam(), &config.odometry);
@@ -39,7 +39,8 @@ TEST_P(OdometryModes, TracksTheShortDemoSequence) {
   EXPECT_LE(estimates.size(), 70u);
   int lidar_used = 0;
   for (const Estimate& e : estimates) lidar_used += e.lidar_used;
-  EXPECT_GE(lidar_used, static_cast<int>(estimates.size()) - 2);
+  // The five scans that build the first map come from the IMU alone (register_start_scans).
+  EXPECT_GE(lidar_used, static_cast<int>(estimates.size()) - 5);
   EXPECT_LT(ApeRmse(estimates), 0.10);
   if (GetParam() == Mode::kBaseline) {
     for (const Estimate& e : estimates) EXPECT_EQ(e.angle, 0);
@@ -149,6 +150,32 @@ TEST(Odometry, FullModeReportsDegeneracyAndMapChanges) {
   }
   EXPECT_GE(assessed, 50);
   EXPECT_GT(inserted, 0);
+}
+
+// The scans that build the first map come from the IMU alone unless register_start_scans:
+// registered against a map of one to four scans they would only pick up its tilt. The map gate
+// still judges them, at their predicted pose, when assess_start_scans says so.
+TEST(Odometry, StartScansFromTheImuAloneAreStillAssessed) {
+  Config config = SimConfig();
+  config.odometry.estimator.register_start_scans = false;
+  config.odometry.estimator.assess_start_scans = true;
+  const auto estimates = RunOdometry(ShortDemoSequence().output.bag, config);
+  ASSERT_GE(estimates.size(), 10u);
+  EXPECT_FALSE(estimates[0].has_degeneracy);  // nothing to match: the map is empty
+  for (size_t i = 0; i < 5; ++i) {
+    EXPECT_FALSE(estimates[i].lidar_used) << i;
+    EXPECT_TRUE(estimates[i].warnings.empty()) << i;
+    if (i > 0) {
+      EXPECT_TRUE(estimates[i].has_degeneracy) << i;
+    }
+  }
+  EXPECT_TRUE(estimates[5].lidar_used);
+  EXPECT_LT(ApeRmse(estimates), 0.10);
+  config.odometry.estimator.assess_start_scans = false;
+  const auto unassessed = RunOdometry(ShortDemoSequence().output.bag, config);
+  for (size_t i = 0; i < 5; ++i) EXPECT_FALSE(unassessed[i].has_degeneracy) << i;
+  config.odometry.estimator.register_start_scans = true;
+  EXPECT_TRUE(RunOdometry(ShortDemoSequence().output.bag, config)[1].lidar_used);
 }
 
 // With a gate no scan passes, the paper's policy freezes the map after the bootstrap, while

@@ -1,7 +1,8 @@
 // The study suite (config/suites/degeneracy.yaml): every sequence names a scene and a
 // trajectory that exist, its stretches lie within it, its tunnel and blank-wall stretches
 // are where the platform is inside a tunnel or sees no pillar, and its stop stretch is when
-// the trajectory rests; a stretch the suite cannot hold is an error naming file and key.
+// the trajectory rests; a stretch the suite cannot hold is an error naming file and key. The
+// seeds suite repeats their sequences with other noise seeds.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -151,6 +152,35 @@ TEST(DegeneracySuite, StopPairDiffersOnlyByTheStop) {
   EXPECT_TRUE(b.stops.empty());
   // The stop costs its duration plus one ramp; the pair covers the same path.
   EXPECT_DOUBLE_EQ(with.duration - without.duration, a.stops[0].duration + a.accel_duration);
+}
+
+// The seeds suite (config/suites/seeds.yaml) repeats sequences of the other two with other
+// noise seeds: each entry is its original but for name, seed and why, and every seed is new.
+TEST(SeedsSuite, EachEntryIsItsOriginalWithAnotherSeed) {
+  const Suite seeds = LoadSuite("seeds", ConfigDir());
+  const Suite defaults = LoadSuite("default", ConfigDir());
+  const Suite study = LoadSuite("degeneracy", ConfigDir());
+  ASSERT_GE(seeds.sequences.size(), 9u);
+  for (const SequenceSpec& s : seeds.sequences) {
+    SCOPED_TRACE(s.name);
+    const std::string original = s.name.substr(0, s.name.rfind("_s"));
+    const bool in_default = std::any_of(defaults.sequences.begin(), defaults.sequences.end(),
+                                        [&](const SequenceSpec& d) { return d.name == original; });
+    const SequenceSpec& o = FindSequence(in_default ? defaults : study, original);
+    EXPECT_EQ(s.name, original + "_s" + std::to_string(s.seed));
+    EXPECT_EQ(s.scene, o.scene);
+    EXPECT_EQ(s.trajectory, o.trajectory);
+    EXPECT_EQ(s.sensor, o.sensor);
+    EXPECT_EQ(s.duration, o.duration);
+    EXPECT_EQ(s.speed, o.speed);
+    EXPECT_EQ(s.style, o.style);
+    EXPECT_NE(s.seed, o.seed);
+    EXPECT_FALSE(s.why.empty());
+    if (study.stretches.count(original)) {
+      ASSERT_TRUE(seeds.stretches.count(s.name));
+      EXPECT_EQ(seeds.stretches.at(s.name).size(), study.stretches.at(original).size());
+    }
+  }
 }
 
 TEST(DegeneracySuite, BadStretchNamesFileAndKey) {
