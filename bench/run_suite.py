@@ -183,7 +183,7 @@ def machine_line(args):
             cpu = [l.split(":", 1)[1].strip() for l in f if l.startswith("model name")][0]
     except (OSError, IndexError):
         pass
-    build_type = "?"
+    build_type, compiler = "?", None
     try:
         with open(os.path.join(args.build, "CMakeCache.txt")) as f:
             for l in f:
@@ -192,8 +192,14 @@ def machine_line(args):
                 if l.startswith("CMAKE_CXX_COMPILER:"):
                     compiler = l.split("=", 1)[1].strip()
     except OSError:
-        compiler = "?"
-    cxx = subprocess.run([compiler, "--version"], capture_output=True, text=True).stdout.split("\n")[0]
+        pass  # a build folder holding apps/ alone: the machine line says "compiler unknown"
+    cxx = "compiler unknown"
+    if compiler:
+        try:
+            cxx = subprocess.run([compiler, "--version"], capture_output=True,
+                                 text=True).stdout.split("\n")[0]
+        except OSError:
+            pass
     pin = "ealio_run pinned to core %d" % args.pin if args.pin >= 0 else "unpinned"
     threads = ("config's threads" if args.threads < 0 else
                "--threads=%d" % args.threads)
