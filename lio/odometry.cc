@@ -257,7 +257,7 @@ void Odometry::Restart(const NavState& state, DivergenceReason reason, const std
   estimator_.Restart(state, params_.guard.reset_velocity_sigma);
   guard_.Reset();
   bootstrap_scans_ = 0;
-  restarted_ = true;
+  start_scans_ = kBootstrapScans;  // a restart's start scans are registered: its velocity is unsure
   consecutive_gated_ = 0;
   lidar_lost_scans_ = 0;
   last_lidar_state_.reset();
@@ -331,7 +331,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   }
 
   const bool register_scan =
-      params_.estimator.register_start_scans || restarted_ || start_scans_ >= kBootstrapScans;
+      params_.estimator.register_start_scans || start_scans_ >= kBootstrapScans;
   start_scans_ = std::min(start_scans_ + 1, kBootstrapScans);
   SolveReport report = estimator_.AddScan(motion.preintegration(), motion.end(), prepared.body,
                                           map_, e.still, register_scan);
@@ -358,12 +358,17 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   pending_reset_ = DivergenceReason::kNone;
 
   t0 = Clock::now();
-  if (report.lidar_used) {
+  // A start scan the IMU alone carries is judged at its predicted pose, as a registered scan is
+  // at its solved one.
+  SolveReport at_prediction;
+  if (!register_scan && params_.estimator.assess_start_scans) {
+    at_prediction = TermsAtPrediction(prepared.body, e.state);
+  }
+  const SolveReport& scored = report.lidar_used ? report : at_prediction;
+  if (scored.lidar_used) {
     e.degeneracy.assessment = degeneracy::AssessDegeneracy(
-        report.hessian.hessian, report.hessian.mean_angle_residual, params_.degeneracy);
+        scored.hessian.hessian, scored.hessian.mean_angle_residual, params_.degeneracy);
     e.has_degeneracy = true;
-  } else if (!register_scan && params_.estimator.assess_start_scans && !map_.empty()) {
-    AssessAtPrediction(prepared.body, &e);
   }
   e.timings.degeneracy = MsSince(t0) + report.hessian_ms;
 
@@ -382,15 +387,11 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   return e;
 }
 
-void Odometry::AssessAtPrediction(const BodyScan& body, Estimate* e) const {
+SolveReport Odometry::TermsAtPrediction(const BodyScan& body, const NavState& predicted) const {
   Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-  T_world_body.linear() = e->state.q_world_imu.toRotationMatrix();
-  T_world_body.translation() = e->state.p_world_imu;
-  const SolveReport terms = estimator_.LidarTermsAt(body, map_, T_world_body);
-  if (!terms.lidar_used) return;
-  e->degeneracy.assessment = degeneracy::AssessDegeneracy(
-      terms.hessian.hessian, terms.hessian.mean_angle_residual, params_.degeneracy);
-  e->has_degeneracy = true;
+  T_world_body.linear() = predicted.q_world_imu.toRotationMatrix();
+  T_world_body.translation() = predicted.p_world_imu;
+  return estimator_.LidarTermsAt(body, map_, T_world_body);
 }
 
 int Odometry::WithholdDependentPoints(const BodyScan& body, const Eigen::Matrix3d& R,

@@ -107,9 +107,9 @@ class Odometry {
   Estimate ProcessScan(const LidarScan& scan);
   std::vector<ImuSample> ImuCovering(double t0, double t1, std::vector<std::string>* warnings);
   void UpdateMap(const BodyScan& body, Estimate* estimate);
-  // The degeneracy assessment of `body` at the IMU-predicted pose of *e (a start scan the
-  // IMU alone carries), so that the map gate judges it as a registered one.
-  void AssessAtPrediction(const BodyScan& body, Estimate* e) const;
+  // The LiDAR terms of `body` against the map at the IMU's `predicted` pose, for the
+  // degeneracy assessment of a start scan the IMU alone carries (no solve).
+  SolveReport TermsAtPrediction(const BodyScan& body, const NavState& predicted) const;
   // Direction-aware insertion: drops from points_world (the body's points, in order) those
   // whose surface is not perpendicular to every weak direction; returns how many.
   int WithholdDependentPoints(const BodyScan& body, const Eigen::Matrix3d& R_world_imu,
@@ -158,7 +158,6 @@ class Odometry {
   std::deque<LidarScan> scans_;
   std::optional<double> last_scan_end_;
   int consecutive_gated_ = 0;
-  bool restarted_ = false;   // a restart's bootstrap scans are registered (its velocity is unsure)
   int start_scans_ = 0;      // scans since initialisation, up to the bootstrap count
   int bootstrap_scans_ = 0;  // scans inserted so far, up to the bootstrap count
   std::vector<std::string> pending_warnings_;
