@@ -1,7 +1,9 @@
-// ealio_run: runs the odometry on a bag file and writes a run folder.
+// ealio_run: runs the odometry on a bag file or a folder of point clouds and writes a run folder.
 //
 //   ealio_run --bag B --config C --out DIR [--mode full] [--start S --duration D]
 //             [--frame imu|lidar|gt] [--write_bag]
+//   ealio_run --clouds DIR [--imu_csv F] --config C --out DIR ...   (io/cloud_folder.h; without
+//             an IMU the odometry runs the LiDAR alone, lio/constant_velocity.h)
 //
 // Exit codes (README, "Exit codes"): 0 the run is what was asked (summary "completed"); 1 an
 // input or run error (bad bag, write failure); 2 bad arguments or config, or a folder another
@@ -34,6 +36,7 @@
 #include "apps/flags.h"
 #include "io/bag_reader.h"
 #include "io/bag_writer.h"
+#include "io/cloud_folder.h"
 #include "io/io_error.h"
 #include "lio/config.h"
 #include "lio/imu_initializer.h"
@@ -42,6 +45,10 @@
 #include "lio/run_writer.h"
 
 DEFINE_string(bag, "", "input ROS1 bag");
+DEFINE_string(clouds, "",
+              "input folder of point clouds (.pcd, .ply, KITTI .bin), instead of --bag");
+DEFINE_string(imu_csv, "",
+              "with --clouds: IMU samples, t wx wy wz ax ay az a line (else LiDAR only)");
 DEFINE_string(config, "", "YAML configuration (config/*.yaml)");
 DEFINE_string(out, "", "output run folder");
 DEFINE_string(mode, "", "baseline, angle or full (default: the config's estimator.mode)");
@@ -108,9 +115,35 @@ void CheckSeconds(const char* name, double value) {
   }
 }
 
+// A cloud folder brings its own IMU or none: the config's topics do not apply, and without an
+// IMU file the odometry runs the LiDAR alone.
+void UseCloudFolder(ealio::lio::Config* config) {
+  if (config->odometry.lidar_only.enabled && !FLAGS_imu_csv.empty()) {
+    throw std::invalid_argument("--imu_csv given, but " + FLAGS_config +
+                                " runs the LiDAR alone (input.imu_topic: none)");
+  }
+  if (FLAGS_imu_csv.empty()) config->odometry.lidar_only.enabled = true;
+}
+
+std::string InputPath() { return FLAGS_bag.empty() ? FLAGS_clouds : FLAGS_bag; }
+
+std::unique_ptr<ealio::io::MeasurementReader> OpenInput(const ealio::io::BagReaderParams& in) {
+  if (FLAGS_clouds.empty()) return std::make_unique<ealio::io::BagReader>(FLAGS_bag, in);
+  ealio::io::CloudFolderParams p;
+  p.imu_csv = FLAGS_imu_csv;
+  p.imu_acc_scale = in.imu_acc_scale;
+  p.start = in.start;
+  p.duration = in.duration;
+  return std::make_unique<ealio::io::CloudFolderReader>(FLAGS_clouds, p);
+}
+
 Args ParseArgs() {
-  if (FLAGS_bag.empty() || FLAGS_config.empty() || FLAGS_out.empty()) {
-    throw std::invalid_argument("--bag, --config and --out are required (see --help)");
+  if (FLAGS_bag.empty() == FLAGS_clouds.empty() || FLAGS_config.empty() || FLAGS_out.empty()) {
+    throw std::invalid_argument(
+        "--bag (or --clouds), --config and --out are required (see --help)");
+  }
+  if (!FLAGS_imu_csv.empty() && FLAGS_clouds.empty()) {
+    throw std::invalid_argument("--imu_csv goes with --clouds");
   }
   CheckSeconds("start", FLAGS_start);
   CheckSeconds("duration", FLAGS_duration);
@@ -133,6 +166,7 @@ Args ParseArgs() {
   // The ground truth is for evaluation only: the odometry never reads it, so a bag without
   // it runs all the same.
   a.config.input.gt_topic.clear();
+  if (!FLAGS_clouds.empty()) UseCloudFolder(&a.config);
   if (FlagGiven("start")) a.config.input.start = FLAGS_start;
   if (FlagGiven("duration")) a.config.input.duration = FLAGS_duration;
   if (FlagGiven("window_size")) a.config.odometry.estimator.window_size = FLAGS_window_size;
@@ -319,7 +353,8 @@ void WarnReaderTotals(const ealio::io::BagStats& stats, ealio::lio::RunWriter* w
 // Streams the bag through the odometry; returns "interrupted" or "completed".
 std::string Run(const Args& a, ealio::lio::RunWriter* writer, ealio::io::BagWriter* bag_out,
                 ealio::lio::Odometry* odometry, InitWitness* witness, ImuGapWatch* gaps) {
-  ealio::io::BagReader reader(FLAGS_bag, a.config.input);
+  const std::unique_ptr<ealio::io::MeasurementReader> input = OpenInput(a.config.input);
+  ealio::io::MeasurementReader& reader = *input;
   const auto wall0 = std::chrono::steady_clock::now();
   LidarUseWatch watch(std::max(1, a.config.odometry.guard.max_lidar_lost_scans));
   odometry->SetCallback([&](const ealio::lio::Estimate& e) {
@@ -389,7 +424,8 @@ std::string JudgeCompletedRun(const ealio::lio::RunWriter& writer,
 }  // namespace
 
 int main(int argc, char** argv) {
-  ealio::apps::ParseFlags(&argc, &argv, "ealio_run --bag B --config C --out DIR [--mode full]",
+  ealio::apps::ParseFlags(&argc, &argv,
+                          "ealio_run --bag B | --clouds DIR --config C --out DIR [--mode full]",
                           __FILE__);
   InstallSignalHandlers();
   ealio::lio::RetainFreedMemory();  // no page faults on every scan's buffers
@@ -416,7 +452,7 @@ int main(int argc, char** argv) {
   std::string status;
   std::vector<std::string> notes;
   try {
-    ealio::lio::RunInfo info{FLAGS_bag, FLAGS_config,
+    ealio::lio::RunInfo info{InputPath(), FLAGS_config,
                              ealio::lio::ToString(args.config.odometry.estimator.mode), FLAGS_frame,
                              args.config.odometry.estimator.window_size};
     writer = std::make_unique<ealio::lio::RunWriter>(FLAGS_out, info, args.T_imu_out);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "io/measurement_reader.h"
 #include "io/point_cloud.h"
 
 namespace ealio::io {
@@ -32,32 +33,7 @@ struct BagReaderParams {
   double lidar_time_offset = 0.0;
 };
 
-enum class BagMessageKind { kImu, kLidar, kPose };
-
-struct BagMessage {
-  BagMessageKind kind = BagMessageKind::kImu;
-  std::string topic;
-  double stamp = 0.0;  // bag record time, seconds
-  ImuSample imu;       // kImu
-  LidarScan scan;      // kLidar
-  StampedPose pose;    // kPose
-};
-
-struct BagStats {
-  std::uint64_t imu = 0;
-  std::uint64_t scans = 0;
-  std::uint64_t poses = 0;
-  std::uint64_t points = 0;                    // kept
-  std::uint64_t points_dropped_nonfinite = 0;  // NaN/inf coordinates
-  std::uint64_t scans_without_point_time = 0;  // taken as instantaneous at header.stamp
-  std::uint64_t points_dropped_time = 0;       // timed far from the rest of their scan
-  std::uint64_t stamps_dropped = 0;            // messages off their topic's clock
-  std::uint64_t messages_skipped = 0;          // messages that did not decode
-  std::uint64_t damage_skipped = 0;            // damaged chunks and records skipped
-  bool indexed = true;  // false: read sequentially (no usable index), in file order
-};
-
-class BagReader {
+class BagReader final : public MeasurementReader {
  public:
   // Opens the bag and checks every configured topic. Throws IoError: kFileMissing,
   // kNotABag, kBadVersion, kCorrupt, kTopicMissing (listing the topics the bag has),
@@ -75,12 +51,12 @@ class BagReader {
   // Truncation, damage the sequential reader meets, and 20 undecodable messages of a topic
   // in a row throw IoError (kTruncated, kCorrupt, kBadMessage) after every complete
   // message before it has been returned.
-  bool Next(BagMessage* msg);
+  bool Next(BagMessage* msg) override;
 
-  const BagStats& stats() const;
+  const BagStats& stats() const override;
   // Non-fatal findings, oldest first (a cloud without per-point time, a bag without index,
   // each skipped message); a caller prints each once and counts them.
-  const std::vector<std::string>& warnings() const;
+  const std::vector<std::string>& warnings() const override;
 
  private:
   struct Impl;

@@ -230,11 +230,25 @@ void ReadGuard(YamlReader& r, GuardParams* g) {
 
 // Keys without a safe default: an identity extrinsic or a missing topic would run without
 // a word and give a wrong trajectory.
-void RequireKeys(const YamlReader& r) {
+void RequireKeys(const YamlReader& r, bool lidar_only) {
   for (const char* key : {"input.lidar_topic", "input.imu_topic", "input.imu_acc_unit",
                           "extrinsics.imu_lidar.translation", "extrinsics.imu_lidar.rotation"}) {
+    if (lidar_only && std::string(key) == "input.imu_acc_unit") continue;
     if (!r.Has(key)) throw ConfigError(r.name() + ": missing required key '" + key + "'");
   }
+}
+
+// `input.imu_topic: none` runs the LiDAR alone (lio/constant_velocity.h): no IMU is read.
+void ReadLidarOnly(YamlReader& r, Config* c) {
+  if (c->input.imu_topic == "none") {
+    c->input.imu_topic.clear();
+    c->odometry.lidar_only.enabled = true;
+  }
+  LidarOnlyParams& l = c->odometry.lidar_only;
+  r.Read("lidar_only.acceleration_sigma", &l.acceleration_sigma);
+  r.Read("lidar_only.angular_acceleration_sigma", &l.angular_acceleration_sigma);
+  r.Read("lidar_only.max_rounds", &l.max_rounds);
+  r.Read("lidar_only.coarse_scale", &l.coarse_scale);
 }
 
 // One range rule for the keys of a file: the message names the file, the key, the value and
@@ -270,7 +284,12 @@ class RangeCheck {
 
 void CheckInputAndImuRanges(const RangeCheck& k, const Config& c) {
   k.NotEmpty("input.lidar_topic", c.input.lidar_topic);
-  k.NotEmpty("input.imu_topic", c.input.imu_topic);
+  if (!c.odometry.lidar_only.enabled) k.NotEmpty("input.imu_topic", c.input.imu_topic);
+  k.Positive("lidar_only.acceleration_sigma", c.odometry.lidar_only.acceleration_sigma);
+  k.Positive("lidar_only.angular_acceleration_sigma",
+             c.odometry.lidar_only.angular_acceleration_sigma);
+  k.AtLeast("lidar_only.max_rounds", c.odometry.lidar_only.max_rounds, 1);
+  k.Within("lidar_only.coarse_scale", c.odometry.lidar_only.coarse_scale, 1.0, 64.0);
   k.NonNegative("input.start", c.input.start);
   k.Within("input.lidar_time_offset", c.input.lidar_time_offset, -1.0, 1.0);
   k.Positive("input.point_time_scale", c.input.cloud.time_scale);
@@ -413,6 +432,7 @@ Config FromReader(YamlReader& r) {
   r.Read("name", &c.name);
   r.Read("threads", &c.odometry.threads);
   ReadInput(r, &c.input);
+  ReadLidarOnly(r, &c);
   ReadTransform(r, "extrinsics.imu_lidar", &c.odometry.T_imu_lidar);
   ReadTransform(r, "extrinsics.imu_gt", &c.T_imu_gt);
   c.has_imu_gt = r.Has("extrinsics.imu_gt.translation") && r.Has("extrinsics.imu_gt.rotation");
@@ -424,7 +444,7 @@ Config FromReader(YamlReader& r) {
   ReadGuard(r, &c.odometry.guard);
   r.CheckAllKeysUsed();
   // After the unknown keys: a misspelt key is named as such, not as the required one missed.
-  RequireKeys(r);
+  RequireKeys(r, c.odometry.lidar_only.enabled);
   CheckRanges(r.name(), c);
   ApplyMode(c.odometry.estimator.mode, &c.odometry);
   return c;

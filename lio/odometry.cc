@@ -40,7 +40,12 @@ Odometry::Odometry(const OdometryParams& params)
       estimator_(params, pool_.get()),
       guard_(params.guard),
       policy_(params.map_update),
-      map_(params.map) {}
+      map_(params.map) {
+  if (params.lidar_only.enabled && params.lidar_only.coarse_scale > 1.0) {
+    coarse_ =
+        std::make_unique<CoarseAlignment>(params, params.lidar_only.coarse_scale, pool_.get());
+  }
+}
 
 Odometry::~Odometry() = default;
 
@@ -59,6 +64,7 @@ std::vector<std::string> Odometry::TakeWarnings() {
 void Odometry::Warn(std::string message) { pending_warnings_.push_back(std::move(message)); }
 
 void Odometry::AddImu(const ImuSample& sample) {
+  if (params_.lidar_only.enabled) return;
   if (!sample.acc.allFinite() || !sample.gyro.allFinite() || !std::isfinite(sample.time)) {
     Warn(AtTime(sample.time) + "non-finite IMU sample dropped");
     return;
@@ -109,6 +115,10 @@ void Odometry::AddScan(const LidarScan& scan) {
     return;
   }
   last_scan_end_ = scan.time_end;
+  if (params_.lidar_only.enabled) {
+    Emit(ProcessLidarOnlyScan(scan));
+    return;
+  }
   if (estimator_.initialized() && !imu_.empty() &&
       scan.time_end - imu_.back().time > params_.guard.max_clock_offset) {
     CountClockMismatch(scan.time_end, imu_.back().time);
@@ -295,12 +305,59 @@ std::vector<ImuSample> Odometry::ImuCovering(double t0, double t1,
   return out;
 }
 
-Estimate Odometry::ProcessScan(const LidarScan& scan) {
-  const auto t_start = Clock::now();
+Estimate Odometry::StartEstimate(const LidarScan& scan) {
   Estimate e;
   e.time = scan.time_end;
   e.warnings = TakeWarnings();
   e.points_raw = static_cast<int>(scan.points.size());
+  return e;
+}
+
+PreparedScan Odometry::Prepare(double time, const std::vector<Eigen::Vector3d>& points,
+                               Estimate* e) {
+  const auto t0 = Clock::now();
+  PreparedScan prepared =
+      preparation_.Prepare(time, points, params_.estimator.mode != Mode::kBaseline);
+  e->timings.preprocess = MsSince(t0);
+  e->points_filtered = prepared.stats.filtered;
+  e->points_downsampled = prepared.stats.downsampled;
+  e->stable_normals = prepared.stable_normals;
+  if (prepared.stats.non_finite > 0) {
+    e->warnings.push_back(AtTime(time) + std::to_string(prepared.stats.non_finite) +
+                          " non-finite points dropped");
+  }
+  return prepared;
+}
+
+namespace {
+
+// The solve's counts and times, as the estimate reports them.
+void CopySolveReport(const SolveReport& report, Estimate* e) {
+  e->lidar_used = report.lidar_used;
+  e->gicp = report.gicp;
+  e->point_to_plane = report.point_to_plane;
+  e->angle = report.angle;
+  e->solver_iterations = report.iterations;
+  e->solver_ok = report.solver_ok;
+  e->timings.associate = report.associate_ms;
+  e->timings.solve = report.solve_ms;
+  e->timings.marginalize = report.marginalize_ms;
+}
+
+// The scan's points in the world frame at the state's pose.
+std::vector<Eigen::Vector3d> WorldPoints(const BodyScan& body, const NavState& state) {
+  const Eigen::Matrix3d R = state.q_world_imu.toRotationMatrix();
+  std::vector<Eigen::Vector3d> points_world;
+  points_world.reserve(body.points.size());
+  for (const Eigen::Vector3d& p : body.points) points_world.push_back(R * p + state.p_world_imu);
+  return points_world;
+}
+
+}  // namespace
+
+Estimate Odometry::ProcessScan(const LidarScan& scan) {
+  const auto t_start = Clock::now();
+  Estimate e = StartEstimate(scan);
 
   auto t0 = Clock::now();
   const NavState latest = estimator_.Latest();
@@ -317,18 +374,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
       stride > 1 ? UndistortScan(ThinScan(scan, stride), motion, params_.T_imu_lidar, pool_.get())
                  : UndistortScan(scan, motion, params_.T_imu_lidar, pool_.get());
   e.timings.undistort = MsSince(t0);
-
-  t0 = Clock::now();
-  const PreparedScan prepared =
-      preparation_.Prepare(scan.time_end, points, params_.estimator.mode != Mode::kBaseline);
-  e.timings.preprocess = MsSince(t0);
-  e.points_filtered = prepared.stats.filtered;
-  e.points_downsampled = prepared.stats.downsampled;
-  e.stable_normals = prepared.stable_normals;
-  if (prepared.stats.non_finite > 0) {
-    e.warnings.push_back(AtTime(scan.time_end) + std::to_string(prepared.stats.non_finite) +
-                         " non-finite points dropped");
-  }
+  const PreparedScan prepared = Prepare(scan.time_end, points, &e);
 
   const bool register_scan =
       params_.estimator.register_start_scans || start_scans_ >= kBootstrapScans;
@@ -338,15 +384,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   e.weak_directions = static_cast<int>(report.weak_directions.size());
   e.state = estimator_.Latest();
   e.gravity_world = estimator_.Gravity();
-  e.lidar_used = report.lidar_used;
-  e.gicp = report.gicp;
-  e.point_to_plane = report.point_to_plane;
-  e.angle = report.angle;
-  e.solver_iterations = report.iterations;
-  e.solver_ok = report.solver_ok;
-  e.timings.associate = report.associate_ms;
-  e.timings.solve = report.solve_ms;
-  e.timings.marginalize = report.marginalize_ms;
+  CopySolveReport(report, &e);
   if (!report.solver_ok)
     e.warnings.push_back(AtTime(e.time) + "solver failed; IMU prediction kept");
   // While the first scans build the map, a scan with too few matches is expected, not news.
@@ -365,26 +403,116 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
     at_prediction = TermsAtPrediction(prepared.body, e.state);
   }
   const SolveReport& scored = report.lidar_used ? report : at_prediction;
-  if (scored.lidar_used) {
-    e.degeneracy.assessment = degeneracy::AssessDegeneracy(
-        scored.hessian.hessian, scored.hessian.mean_angle_residual, params_.degeneracy);
-    e.has_degeneracy = true;
-  }
-  e.timings.degeneracy = MsSince(t0) + report.hessian_ms;
-
-  t0 = Clock::now();
-  // An IMU-only scan is not trusted to extend a grown map; the first scans build it (one
-  // downsampled scan holds too few points per voxel for planes and covariances).
-  if (report.lidar_used || bootstrap_scans_ < kBootstrapScans) {
-    UpdateMap(prepared.body, &e);
-    // A scan that added nothing (empty, or every point filtered) does not use up the
-    // bootstrap: after a LiDAR-lost restart the map must be rebuilt once points return.
-    bootstrap_scans_ += report.lidar_used || e.inserted;
-  }
-  e.map_voxels = map_.size();
-  e.timings.map = MsSince(t0);
+  AssessAndUpdateMap(scored, report.lidar_used, prepared.body, MsSince(t0) + report.hessian_ms, &e);
   e.timings.total = MsSince(t_start);
   return e;
+}
+
+void Odometry::AssessAndUpdateMap(const SolveReport& scored, bool registered, const BodyScan& body,
+                                  double hessian_ms, Estimate* e) {
+  auto t0 = Clock::now();
+  if (scored.lidar_used) {
+    e->degeneracy.assessment = degeneracy::AssessDegeneracy(
+        scored.hessian.hessian, scored.hessian.mean_angle_residual, params_.degeneracy);
+    e->has_degeneracy = true;
+  }
+  e->timings.degeneracy = MsSince(t0) + hessian_ms;
+
+  t0 = Clock::now();
+  // An unregistered scan is not trusted to extend a grown map; the first scans build it (one
+  // downsampled scan holds too few points per voxel for planes and covariances).
+  if (registered || bootstrap_scans_ < kBootstrapScans) {
+    UpdateMap(body, e);
+    // A scan that added nothing (empty, or every point filtered) does not use up the
+    // bootstrap: after a LiDAR-lost restart the map must be rebuilt once points return.
+    bootstrap_scans_ += registered || e->inserted;
+  }
+  e->map_voxels = map_.size();
+  e->timings.map = MsSince(t0);
+}
+
+Estimate Odometry::ProcessLidarOnlyScan(const LidarScan& scan) {
+  const auto t_start = Clock::now();
+  Estimate e = StartEstimate(scan);
+  ReportDataProblems(scan, motion_model_.started() ? motion_model_.time() : scan.time_end,
+                     &e.warnings);
+  auto t0 = Clock::now();
+  const int stride = params_.preprocess.point_stride;
+  const std::vector<Eigen::Vector3d> points =
+      stride > 1
+          ? UndistortScan(ThinScan(scan, stride), motion_model_, params_.T_imu_lidar, pool_.get())
+          : UndistortScan(scan, motion_model_, params_.T_imu_lidar, pool_.get());
+  e.timings.undistort = MsSince(t0);
+  const PreparedScan prepared = Prepare(scan.time_end, points, &e);
+
+  // The first scan's body frame is the world: without gravity there is no other to take.
+  Eigen::Isometry3d T_world_body = motion_model_.Predict(scan.time_end);
+  const std::unique_ptr<factors::PosePriorFactor> prior = MotionPrior(T_world_body, scan.time_end);
+  t0 = Clock::now();
+  const SolveReport report = RegisterLidarOnly(prepared.body, prior.get(), &T_world_body);
+  CopySolveReport(report, &e);
+  e.timings.solve = MsSince(t0);  // association and solve rounds together
+  motion_model_.Add(scan.time_end, T_world_body);
+  e.state.time = scan.time_end;
+  e.state.q_world_imu = Eigen::Quaterniond(T_world_body.linear()).normalized();
+  e.state.p_world_imu = T_world_body.translation();
+  e.state.v_world = motion_model_.VelocityWorld();
+  if (!report.solver_ok) e.warnings.push_back(AtTime(e.time) + "solver failed; prediction kept");
+  if (!report.lidar_used && !map_.empty() && bootstrap_scans_ >= kBootstrapScans) {
+    e.warnings.push_back(AtTime(e.time) +
+                         "too few LiDAR correspondences; constant-velocity prediction only");
+  }
+  AssessAndUpdateMap(report, report.lidar_used, prepared.body, 0.0, &e);
+  if (coarse_ && e.inserted) coarse_->Insert(WorldPoints(prepared.body, e.state));
+  e.timings.total = MsSince(t_start);
+  return e;
+}
+
+SolveReport Odometry::RegisterFrom(const BodyScan& body, factors::PosePriorFactor* prior,
+                                   Eigen::Isometry3d* T_world_body) const {
+  const int rounds = params_.lidar_only.max_rounds;
+  const Eigen::Isometry3d start = *T_world_body;
+  if (coarse_) coarse_->Align(body, rounds, prior, T_world_body);
+  SolveReport report = estimator_.RegisterAt(body, map_, rounds, T_world_body, prior);
+  // What the map itself cannot confirm, the coarse level alone does not move.
+  if (!report.lidar_used) *T_world_body = start;
+  return report;
+}
+
+SolveReport Odometry::RegisterLidarOnly(const BodyScan& body, factors::PosePriorFactor* prior,
+                                        Eigen::Isometry3d* T_world_body) {
+  // The share of the scan's points that found a correspondence: a scan registered in a wrong
+  // minimum matches markedly fewer than the scan before it.
+  const auto fitness = [&](const SolveReport& r) {
+    return r.lidar_used
+               ? (r.gicp + r.point_to_plane) / (2.0 * std::max<size_t>(1, body.points.size()))
+               : 0.0;
+  };
+  constexpr double kRetryBelow = 0.9;  // of the previous scan's fitness
+  SolveReport report = RegisterFrom(body, prior, T_world_body);
+  if (motion_model_.has_velocity() && fitness(report) < kRetryBelow * last_fitness_) {
+    // A hand-held scanner stops and turns back within a scan interval at 2 Hz: the last pose,
+    // not moved on, is the other guess.
+    Eigen::Isometry3d from_last = motion_model_.pose();
+    SolveReport other = RegisterFrom(body, prior, &from_last);
+    if (fitness(other) > fitness(report)) {
+      report = other;
+      *T_world_body = from_last;
+    }
+  }
+  last_fitness_ = fitness(report);
+  return report;
+}
+
+std::unique_ptr<factors::PosePriorFactor> Odometry::MotionPrior(const Eigen::Isometry3d& predicted,
+                                                                double time) const {
+  if (!motion_model_.has_velocity()) return nullptr;  // the second scan: the motion is unknown
+  // A floor keeps the prior finite for scans a few microseconds apart.
+  const double dt2 = std::max(std::pow(time - motion_model_.time(), 2), 1e-6);
+  const LidarOnlyParams& l = params_.lidar_only;
+  return std::make_unique<factors::PosePriorFactor>(
+      predicted.translation(), Eigen::Quaterniond(predicted.linear()), l.acceleration_sigma * dt2,
+      l.angular_acceleration_sigma * dt2);
 }
 
 SolveReport Odometry::TermsAtPrediction(const BodyScan& body, const NavState& predicted) const {
@@ -414,10 +542,7 @@ int Odometry::WithholdDependentPoints(const BodyScan& body, const Eigen::Matrix3
 
 void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
   const Eigen::Matrix3d R = e->state.q_world_imu.toRotationMatrix();
-  const Eigen::Vector3d& t = e->state.p_world_imu;
-  std::vector<Eigen::Vector3d> points_world;
-  points_world.reserve(body.points.size());
-  for (const Eigen::Vector3d& p : body.points) points_world.push_back(R * p + t);
+  std::vector<Eigen::Vector3d> points_world = WorldPoints(body, e->state);
 
   const bool aware = params_.map_update.mode == degeneracy::MapUpdateMode::kDegeneracyAware;
   mapping::InsertStats stats;

@@ -18,6 +18,7 @@
 #include "core/types.h"
 #include "degeneracy/map_update_policy.h"
 #include "degeneracy/scan_report.h"
+#include "lio/coarse_alignment.h"
 #include "lio/divergence_guard.h"
 #include "lio/imu_initializer.h"
 #include "lio/odometry_params.h"
@@ -87,13 +88,14 @@ class Odometry {
   std::vector<Estimate> Poll();
 
   // Measurements in time order per sensor. Out-of-order or non-finite samples are dropped
-  // with a warning. Processing happens as soon as the IMU covers a scan. Throws
+  // with a warning. Processing happens as soon as the IMU covers a scan; with
+  // lidar_only.enabled every scan is processed as it arrives and IMU samples are ignored. Throws
   // OdometryError when the LiDAR and IMU clocks stay apart (guard.max_clock_offset) and
   // std::runtime_error when the initial IMU data contradicts the configured units.
   void AddImu(const ImuSample& sample);
   void AddScan(const LidarScan& scan);
 
-  bool initialized() const { return estimator_.initialized(); }
+  bool initialized() const { return estimator_.initialized() || motion_model_.started(); }
   // States the sliding window carries between scans (at most estimator.window_size).
   int window_states() const { return estimator_.window_states(); }
   const mapping::VoxelMap& map() const { return map_; }
@@ -105,6 +107,28 @@ class Odometry {
   void ProcessReady();
   void DropScansBeforeInitialisation();
   Estimate ProcessScan(const LidarScan& scan);
+  // The same without an IMU: the constant-velocity model predicts, moves the points and sets
+  // the motion prior of a LiDAR-only registration; the stages after the solve are shared.
+  Estimate ProcessLidarOnlyScan(const LidarScan& scan);
+  // An estimate of `scan` before any stage: its time, pending warnings and raw point count.
+  Estimate StartEstimate(const LidarScan& scan);
+  // Downsampling, covariances and normals of the undistorted points (LiDAR frame at the end).
+  PreparedScan Prepare(double time, const std::vector<Eigen::Vector3d>& points, Estimate* e);
+  // The LiDAR-only registration from the predicted *T_world_body; when markedly less of the
+  // scan agrees with the result than with the scan before, also from the last pose, keeping
+  // the better.
+  SolveReport RegisterLidarOnly(const BodyScan& body, factors::PosePriorFactor* prior,
+                                Eigen::Isometry3d* T_world_body);
+  // One registration from *T_world_body: against the coarse map first, then the map.
+  SolveReport RegisterFrom(const BodyScan& body, factors::PosePriorFactor* prior,
+                           Eigen::Isometry3d* T_world_body) const;
+  // The prior on the scan's predicted pose (null until the model has a velocity).
+  std::unique_ptr<factors::PosePriorFactor> MotionPrior(const Eigen::Isometry3d& predicted,
+                                                        double time) const;
+  // After the solve: the degeneracy assessment of `scored`'s terms and the (gated) map update,
+  // which an unregistered scan makes only while the first scans build the map.
+  void AssessAndUpdateMap(const SolveReport& scored, bool registered, const BodyScan& body,
+                          double hessian_ms, Estimate* e);
   std::vector<ImuSample> ImuCovering(double t0, double t1, std::vector<std::string>* warnings);
   void UpdateMap(const BodyScan& body, Estimate* estimate);
   // The LiDAR terms of `body` against the map at the IMU's `predicted` pose, for the
@@ -158,8 +182,11 @@ class Odometry {
   std::deque<LidarScan> scans_;
   std::optional<double> last_scan_end_;
   int consecutive_gated_ = 0;
-  int start_scans_ = 0;      // scans since initialisation, up to the bootstrap count
-  int bootstrap_scans_ = 0;  // scans inserted so far, up to the bootstrap count
+  int start_scans_ = 0;                 // scans since initialisation, up to the bootstrap count
+  int bootstrap_scans_ = 0;             // scans inserted so far, up to the bootstrap count
+  ConstantVelocityModel motion_model_;  // lidar_only: the registered poses so far
+  std::unique_ptr<CoarseAlignment> coarse_;  // lidar_only with a coarse_scale above 1
+  double last_fitness_ = 0.0;                // lidar_only: the last scan's matched share
   std::vector<std::string> pending_warnings_;
   std::vector<Estimate> queue_;
   Callback callback_;

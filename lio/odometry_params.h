@@ -13,6 +13,7 @@
 #include "factors/gicp_factor.h"
 #include "factors/lidar_hessian.h"
 #include "factors/loss.h"
+#include "lio/constant_velocity.h"
 #include "lio/divergence_guard.h"
 #include "lio/imu_initializer.h"
 #include "lio/weak_directions.h"
@@ -118,6 +119,8 @@ struct OdometryParams {
   // (0: every core this process may run on). The trajectory is the same for any count: the
   // work is cut into chunks that do not depend on it (core/parallel.h).
   int threads = 0;
+  // Without an IMU (input.imu_topic: none): a constant-velocity motion prior in its place.
+  LidarOnlyParams lidar_only;
 };
 
 // Applies the mode to the dependent switches (angle residual, map-update policy, Hessian).

@@ -452,8 +452,8 @@ void SlidingWindowEstimator::ReportTermsAt(LidarTerms* terms, double* pose,
 }
 
 SolveReport SlidingWindowEstimator::RegisterAt(const BodyScan& scan, const mapping::VoxelMap& map,
-                                               int max_rounds,
-                                               Eigen::Isometry3d* T_world_body) const {
+                                               int max_rounds, Eigen::Isometry3d* T_world_body,
+                                               factors::PosePriorFactor* prior) const {
   SolveReport report;
   if (map.empty()) return report;
   State s;
@@ -469,6 +469,7 @@ SolveReport SlidingWindowEstimator::RegisterAt(const BodyScan& scan, const mappi
     if (terms->position_count() < e.min_correspondences) return SolveReport();
     ceres::Problem problem(BorrowingProblemOptions());
     terms->MakePoseOnlyProblem(&problem, s.pose, &manifold, e);
+    if (prior != nullptr) problem.AddResidualBlock(prior, nullptr, s.pose);
     ceres::Solver::Options options;
     options.linear_solver_type = ceres::DENSE_QR;  // one 6-DoF block
     options.max_num_iterations = e.solver_iterations;

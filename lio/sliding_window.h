@@ -21,6 +21,7 @@
 #include "factors/lidar_hessian.h"
 #include "factors/marginalization_factor.h"
 #include "factors/pose_manifold.h"
+#include "factors/pose_prior_factor.h"
 #include "factors/zero_velocity_factor.h"
 #include "lio/odometry_params.h"
 #include "mapping/correspondence.h"
@@ -97,8 +98,11 @@ class SlidingWindowEstimator {
   // as the re-association distance or after `max_rounds`. *T_world_body becomes the result.
   // The report is AddScan's for the last round (counts, iterations, Hessian at the result);
   // lidar_used is false, and the pose unchanged, below estimator.min_correspondences.
+  // `prior` (may be null; borrowed) joins every round's solve: the LiDAR-only motion prior. The
+  // reported Hessian is the LiDAR's alone either way.
   SolveReport RegisterAt(const BodyScan& scan, const mapping::VoxelMap& map, int max_rounds,
-                         Eigen::Isometry3d* T_world_body) const;
+                         Eigen::Isometry3d* T_world_body,
+                         factors::PosePriorFactor* prior = nullptr) const;
 
  private:
   struct State {

@@ -146,4 +146,24 @@ std::vector<Eigen::Vector3d> UndistortScan(const LidarScan& scan, const ImuPropa
   return out;
 }
 
+std::vector<Eigen::Vector3d> UndistortScan(const LidarScan& scan,
+                                           const ConstantVelocityModel& model,
+                                           const Eigen::Isometry3d& T_imu_lidar, ThreadPool* pool) {
+  const Eigen::Isometry3d T_lidar_imu = T_imu_lidar.inverse();
+  std::vector<Eigen::Vector3d> out(scan.points.size());
+  ForChunks(pool, out.size(), kPointsPerChunk, [&](std::size_t begin, std::size_t end) {
+    double cached_time = -1e300;
+    Eigen::Isometry3d T_end_point = Eigen::Isometry3d::Identity();  // LiDAR at end <- at t
+    for (std::size_t i = begin; i < end; ++i) {
+      const LidarPoint& pt = scan.points[i];
+      if (pt.time != cached_time) {
+        cached_time = pt.time;
+        T_end_point = T_lidar_imu * model.Motion(pt.time - scan.time_end) * T_imu_lidar;
+      }
+      out[i] = T_end_point * pt.p_lidar.cast<double>();
+    }
+  });
+  return out;
+}
+
 }  // namespace ealio::lio

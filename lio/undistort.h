@@ -12,6 +12,7 @@
 #include "core/parallel.h"
 #include "core/preintegration.h"
 #include "core/types.h"
+#include "lio/constant_velocity.h"
 
 namespace ealio::lio {
 
@@ -74,6 +75,14 @@ class ImuPropagation {
 // Only the motion relative to the end pose matters, so errors of the absolute pose cancel.
 // The points are shared among the threads of `pool` (none: the caller's alone), same results.
 std::vector<Eigen::Vector3d> UndistortScan(const LidarScan& scan, const ImuPropagation& motion,
+                                           const Eigen::Isometry3d& T_imu_lidar,
+                                           ThreadPool* pool = nullptr);
+
+// The same without an IMU: the IMU frame is taken to move at the model's twist through the
+// scan, so a point at time t is moved by model.Motion(t - scan.time_end). A scan without
+// per-point times (every point at time_end, as a deskewed cloud) is returned as it is.
+std::vector<Eigen::Vector3d> UndistortScan(const LidarScan& scan,
+                                           const ConstantVelocityModel& model,
                                            const Eigen::Isometry3d& T_imu_lidar,
                                            ThreadPool* pool = nullptr);
 
