@@ -63,11 +63,13 @@ std::string DemoAsCloudFolder() {
   const lio::Config config = lio::testing::SimConfig();
   io::BagReaderParams in = config.input;
   in.imu_topic.clear();
+  in.gt_topic.clear();
   io::BagReader reader(lio::testing::ShortDemoSequence().output.bag, in);
   std::ofstream times(dir + "/times.txt");
   times << std::setprecision(17);
   io::BagMessage msg;
   for (int i = 0; reader.Next(&msg); ++i) {
+    EXPECT_EQ(msg.kind, io::BagMessageKind::kLidar);
     std::vector<io::PcdPoint> points;
     for (const LidarPoint& p : msg.scan.points) {
       points.push_back({p.p_lidar, p.intensity, p.time - msg.scan.time_begin});
@@ -92,6 +94,39 @@ TEST(EalioRunClouds, TracksTheSimulatedDemoWithoutAnImu) {
   std::ifstream summary(out + "/summary.json");
   const std::string text((std::istreambuf_iterator<char>(summary)), {});
   EXPECT_NE(text.find(clouds), std::string::npos);  // the input is named
+  fs::remove_all(out);
+  fs::remove_all(clouds);
+}
+
+// With the demo's IMU as a CSV file the folder runs the LiDAR-inertial odometry.
+TEST(EalioRunClouds, TracksTheSimulatedDemoWithAnImuCsv) {
+  const std::string clouds = DemoAsCloudFolder();
+  const lio::Config config = lio::testing::SimConfig();
+  io::BagReaderParams in = config.input;
+  in.lidar_topic.clear();
+  in.gt_topic.clear();
+  in.imu_acc_scale = 1.0;  // the file keeps the sensor's unit (g), as the config says
+  io::BagReader reader(lio::testing::ShortDemoSequence().output.bag, in);
+  const std::string imu = clouds + "/imu.csv";
+  std::ofstream csv(imu);
+  csv << "# t wx wy wz ax ay az\n" << std::setprecision(17);
+  io::BagMessage msg;
+  while (reader.Next(&msg)) {
+    EXPECT_EQ(msg.kind, io::BagMessageKind::kImu);
+    const ImuSample& s = msg.imu;
+    csv << s.time << "," << s.gyro.x() << "," << s.gyro.y() << "," << s.gyro.z() << "," << s.acc.x()
+        << "," << s.acc.y() << "," << s.acc.z() << "\n";
+  }
+  csv.close();
+  const std::string out = TempDir("demo_imu_run");
+  const CommandResult r =
+      RunApp("--clouds " + clouds + " --imu_csv " + imu + " --config " +
+             std::string(EALIO_SOURCE_DIR) + "/config/sim_avia.yaml --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<StampedPose> poses = io::ReadTum(out + "/trajectory.tum");
+  EXPECT_GE(poses.size(), 55u);  // from the end of the still start on, as from the bag
+  EXPECT_LE(poses.size(), 62u);
+  EXPECT_LT(ApeRmse(out + "/trajectory.tum", lio::testing::ShortDemoSequence().ground_truth), 0.05);
   fs::remove_all(out);
   fs::remove_all(clouds);
 }
