@@ -13,7 +13,7 @@ input:
   point_time_field: ""           # custom only: the per-point time field's name
   point_time_scale: 1.0          # custom only: the field's value times this is seconds
   point_time_absolute: false     # custom only: true: absolute time; false: after header.stamp
-  imu_topic: /livox/imu          # the IMU the extrinsic below refers to
+  imu_topic: /livox/imu          # the IMU the extrinsic below refers to; none: the LiDAR alone
   imu_acc_unit: g                # g (the Mid-360's ICM40609 reports g) | m/s2 (or m/s^2)
   gt_topic: ""                   # geometry_msgs/PoseStamped ground truth, for evaluation only
   start: 0.0                     # s after the bag's first message
@@ -181,3 +181,8 @@ guard:                           # divergence guard: a state out of these bounds
   max_lidar_gap: 0.5             # s between scans; a longer one is reported
   max_clock_offset: 1.0          # s; LiDAR and IMU stamps further apart are a clock mismatch
   max_clock_mismatch_scans: 100  # consecutive scans without IMU at their time, then stop
+lidar_only:                      # input.imu_topic: none (or ealio_run --clouds without --imu_csv)
+  acceleration_sigma: 2.0        # m/s^2 the constant-velocity model leaves out; prior = it * dt^2
+  angular_acceleration_sigma: 2.0  # rad/s^2, the same for the rotation
+  max_rounds: 10                 # association + solve rounds per scan at most
+  coarse_scale: 4.0              # first registered against a map this many times coarser; 1 = off
