@@ -44,8 +44,8 @@ StepIntegrals IntegrateRotation(const Vector3d& phi, double h) {
 }  // namespace
 
 Preintegration::Preintegration(const Vector3d& bias_acc, const Vector3d& bias_gyro,
-                               const ImuNoiseParams& noise)
-    : noise_(noise), bias_acc_(bias_acc), bias_gyro_(bias_gyro) {
+                               const ImuNoiseParams& noise, const AccNoiseShape& shape)
+    : noise_(noise), shape_(shape), bias_acc_(bias_acc), bias_gyro_(bias_gyro) {
   Reset();
 }
 
@@ -98,6 +98,29 @@ void Preintegration::Repropagate(const Vector3d& bias_acc, const Vector3d& bias_
   for (const Measurement& m : measurements_) Propagate(m);
 }
 
+Eigen::Matrix<double, 12, 1> Preintegration::StepVariances(double h) const {
+  // Discrete noise: white noise of density s has variance s^2/h over a step held constant;
+  // a random walk of density s adds s^2 h.
+  Eigen::Matrix<double, 12, 1> q;
+  q << Vector3d::Constant(noise_.acc_noise * noise_.acc_noise / h),
+      Vector3d::Constant(noise_.gyro_noise * noise_.gyro_noise / h),
+      Vector3d::Constant(noise_.acc_bias_walk * noise_.acc_bias_walk * h),
+      Vector3d::Constant(noise_.gyro_bias_walk * noise_.gyro_bias_walk * h);
+  return q;
+}
+
+Eigen::Matrix<double, 12, 12> Preintegration::ShapedNoise(const Eigen::Matrix<double, 12, 1>& q,
+                                                          const Matrix3d& R) const {
+  Eigen::Matrix<double, 12, 12> Q = q.asDiagonal();
+  // The directions in this step's body frame: R rotates it into the interval's start frame.
+  const double shrink = 1.0 - shape_.scale * shape_.scale;
+  for (const Vector3d& d_start : shape_.directions) {
+    const Vector3d d = R.transpose() * d_start;
+    Q.topLeftCorner<3, 3>() -= shrink * q(0) * d * d.transpose();
+  }
+  return Q;
+}
+
 void Preintegration::Propagate(const Measurement& m) {
   const double h = m.dt;
   const Vector3d a = m.acc - bias_acc_;
@@ -133,14 +156,12 @@ void Preintegration::Propagate(const Measurement& m) {
   G.block<3, 3>(kPreV, 3) = R * dAa_dbg;
   G.block<3, 3>(kPreBa, 6).setIdentity();
   G.block<3, 3>(kPreBg, 9).setIdentity();
-  // Discrete noise: white noise of density s has variance s^2/h over a step held constant;
-  // a random walk of density s adds s^2 h.
-  Eigen::Matrix<double, 12, 1> q;
-  q << Vector3d::Constant(noise_.acc_noise * noise_.acc_noise / h),
-      Vector3d::Constant(noise_.gyro_noise * noise_.gyro_noise / h),
-      Vector3d::Constant(noise_.acc_bias_walk * noise_.acc_bias_walk * h),
-      Vector3d::Constant(noise_.gyro_bias_walk * noise_.gyro_bias_walk * h);
-  covariance_ = F * covariance_ * F.transpose() + G * q.asDiagonal() * G.transpose();
+  const Eigen::Matrix<double, 12, 1> q = StepVariances(h);
+  if (shape_.active()) {
+    covariance_ = F * covariance_ * F.transpose() + G * ShapedNoise(q, R) * G.transpose();
+  } else {
+    covariance_ = F * covariance_ * F.transpose() + G * q.asDiagonal() * G.transpose();
+  }
 
   // Bias Jacobians (the same linearisation as F, so they agree with the covariance).
   dp_dba_ += h * dv_dba_ - R * I.B;

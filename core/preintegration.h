@@ -35,6 +35,17 @@ Eigen::Vector3d TiltedGravity(const Eigen::Vector2d& theta, double g);
 // d g(theta) / d theta (3 x 2).
 Eigen::Matrix<double, 3, 2> TiltedGravityJacobian(const Eigen::Vector2d& theta, double g);
 
+// The accelerometer noise density lowered along a few directions: `scale` times acc_noise along
+// each of `directions` (orthonormal, in the body frame at the interval's start; they turn with
+// the body over the interval), acc_noise across them. The IMU factor then resists motion along
+// them more: where the LiDAR cannot measure a direction, its weak pull must not outweigh the
+// accelerometer (lio/odometry_params.h ImuTrustParams).
+struct AccNoiseShape {
+  std::vector<Eigen::Vector3d> directions;
+  double scale = 1.0;
+  bool active() const { return !directions.empty() && scale != 1.0; }
+};
+
 constexpr int kPreP = 0;
 constexpr int kPreR = 3;
 constexpr int kPreV = 6;
@@ -47,7 +58,7 @@ using Vector15d = Eigen::Matrix<double, 15, 1>;
 class Preintegration {
  public:
   Preintegration(const Eigen::Vector3d& bias_acc, const Eigen::Vector3d& bias_gyro,
-                 const ImuNoiseParams& noise);
+                 const ImuNoiseParams& noise, const AccNoiseShape& shape = {});
 
   // Integrates a measurement held constant over dt seconds. The step is integrated exactly
   // for constant (acc, gyro), so constant-rate motion is reproduced to rounding error.
@@ -71,6 +82,7 @@ class Preintegration {
   const Eigen::Vector3d& bias_gyro() const { return bias_gyro_; }
   const Matrix15d& covariance() const { return covariance_; }
   const ImuNoiseParams& noise() const { return noise_; }
+  const AccNoiseShape& acc_noise_shape() const { return shape_; }
 
   // Jacobians of the preintegrated terms w.r.t. the biases (at the linearisation biases);
   // dR_dbg is w.r.t. the right perturbation of delta_q.
@@ -104,7 +116,14 @@ class Preintegration {
   void Reset();
   void Propagate(const Measurement& m);
 
+  // The step's discrete noise variances (order n_a, n_g, n_ba, n_bg), and their covariance
+  // with the accelerometer's shaped (shape_ active) for the body at R.
+  Eigen::Matrix<double, 12, 1> StepVariances(double h) const;
+  Eigen::Matrix<double, 12, 12> ShapedNoise(const Eigen::Matrix<double, 12, 1>& q,
+                                            const Eigen::Matrix3d& R) const;
+
   ImuNoiseParams noise_;
+  AccNoiseShape shape_;
   Eigen::Vector3d bias_acc_;
   Eigen::Vector3d bias_gyro_;
   std::vector<Measurement> measurements_;

@@ -79,6 +79,12 @@ void ReadInput(YamlReader& r, io::BagReaderParams* in) {
   r.Read("input.lidar_time_offset", &in->lidar_time_offset);
 }
 
+void ReadImuTrust(YamlReader& r, ImuTrustParams* t) {
+  r.Read("imu_trust.weak_acc_noise_scale", &t->weak_acc_noise_scale);
+  r.Read("imu_trust.max_condition", &t->directions.max_condition);
+  r.Read("imu_trust.release_condition", &t->directions.release_condition);
+}
+
 void ReadImu(YamlReader& r, OdometryParams* p) {
   r.Read("imu.acc_noise", &p->imu.acc_noise);
   r.Read("imu.gyro_noise", &p->imu.gyro_noise);
@@ -408,6 +414,14 @@ void CheckAdaptationRanges(const RangeCheck& k, const OdometryParams& p) {
   k.Positive("zero_velocity.max_gravity_deviation", z.max_gravity_deviation);
   k.AtLeast("zero_velocity.min_samples", z.min_samples, 2);
   k.Positive("zero_velocity.velocity_sigma", z.velocity_sigma);
+  const ImuTrustParams& t = p.imu_trust;
+  k.Within("imu_trust.weak_acc_noise_scale", t.weak_acc_noise_scale, 1e-3, 1.0);
+  k.Rule("imu_trust.max_condition", t.directions.max_condition, "finite and > 1",
+         std::isfinite(t.directions.max_condition) && t.directions.max_condition > 1.0);
+  k.Rule("imu_trust.release_condition", t.directions.release_condition,
+         "in (1, imu_trust.max_condition]",
+         t.directions.release_condition > 1.0 &&
+             t.directions.release_condition <= t.directions.max_condition);
   const degeneracy::MapUpdateParams& m = p.map_update;
   k.Positive("map_update.uncertainty_fraction", m.uncertainty_fraction);
   k.Positive("map_update.uncertainty_lever", m.uncertainty_lever);
@@ -437,6 +451,7 @@ Config FromReader(YamlReader& r) {
   ReadTransform(r, "extrinsics.imu_gt", &c.T_imu_gt);
   c.has_imu_gt = r.Has("extrinsics.imu_gt.translation") && r.Has("extrinsics.imu_gt.rotation");
   ReadImu(r, &c.odometry);
+  ReadImuTrust(r, &c.odometry.imu_trust);
   ReadMapping(r, &c.odometry);
   ReadEstimator(r, &c.odometry);
   ReadDegeneracy(r, &c.odometry);

@@ -271,6 +271,7 @@ void Odometry::Restart(const NavState& state, DivergenceReason reason, const std
   consecutive_gated_ = 0;
   lidar_lost_scans_ = 0;
   last_lidar_state_.reset();
+  imu_weak_directions_.clear();
   pending_reset_ = reason;
 }
 
@@ -363,7 +364,8 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   const NavState latest = estimator_.Latest();
   ReportDataProblems(scan, latest.time, &e.warnings);
   const std::vector<ImuSample> imu = ImuCovering(latest.time, scan.time_end, &e.warnings);
-  const ImuPropagation motion(latest, imu, scan.time_end, params_.imu, estimator_.Gravity());
+  const ImuPropagation motion(latest, imu, scan.time_end, params_.imu, estimator_.Gravity(),
+                              ImuTrustShape(latest));
   if (params_.zero_velocity.enabled) {
     e.still = TestStillness(imu, latest.time, scan.time_end, latest.bias_gyro, params_.imu.gravity,
                             params_.zero_velocity)
@@ -392,6 +394,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
     e.warnings.push_back(AtTime(e.time) + "too few LiDAR correspondences; IMU prediction only");
   }
   GuardScan(motion.end(), latest, &report, &e);
+  UpdateImuTrust(report);
   e.reset = pending_reset_;
   pending_reset_ = DivergenceReason::kNone;
 
@@ -513,6 +516,21 @@ std::unique_ptr<factors::PosePriorFactor> Odometry::MotionPrior(const Eigen::Iso
   return std::make_unique<factors::PosePriorFactor>(
       predicted.translation(), Eigen::Quaterniond(predicted.linear()), l.acceleration_sigma * dt2,
       l.angular_acceleration_sigma * dt2);
+}
+
+AccNoiseShape Odometry::ImuTrustShape(const NavState& start) const {
+  AccNoiseShape shape;
+  shape.scale = params_.imu_trust.weak_acc_noise_scale;
+  const Eigen::Matrix3d R_imu_world = start.q_world_imu.toRotationMatrix().transpose();
+  for (const Eigen::Vector3d& d : imu_weak_directions_) shape.directions.push_back(R_imu_world * d);
+  return shape;
+}
+
+void Odometry::UpdateImuTrust(const SolveReport& report) {
+  if (params_.imu_trust.weak_acc_noise_scale == 1.0 || !report.lidar_used) return;
+  imu_weak_directions_ =
+      WeakTranslationDirections(report.hessian.hessian.block<3, 3>(kPos, kPos),
+                                imu_weak_directions_, params_.imu_trust.directions);
 }
 
 SolveReport Odometry::TermsAtPrediction(const BodyScan& body, const NavState& predicted) const {

@@ -131,6 +131,10 @@ class Odometry {
                           double hessian_ms, Estimate* e);
   std::vector<ImuSample> ImuCovering(double t0, double t1, std::vector<std::string>* warnings);
   void UpdateMap(const BodyScan& body, Estimate* estimate);
+  // The accelerometer noise shape of the next interval from `start` (ImuTrustParams).
+  AccNoiseShape ImuTrustShape(const NavState& start) const;
+  // The weak directions ImuTrustShape uses, from a registered scan's LiDAR Hessian.
+  void UpdateImuTrust(const SolveReport& report);
   // The LiDAR terms of `body` against the map at the IMU's `predicted` pose, for the
   // degeneracy assessment of a start scan the IMU alone carries (no solve).
   SolveReport TermsAtPrediction(const BodyScan& body, const NavState& predicted) const;
@@ -182,11 +186,12 @@ class Odometry {
   std::deque<LidarScan> scans_;
   std::optional<double> last_scan_end_;
   int consecutive_gated_ = 0;
-  int start_scans_ = 0;                 // scans since initialisation, up to the bootstrap count
-  int bootstrap_scans_ = 0;             // scans inserted so far, up to the bootstrap count
-  ConstantVelocityModel motion_model_;  // lidar_only: the registered poses so far
-  std::unique_ptr<CoarseAlignment> coarse_;  // lidar_only with a coarse_scale above 1
-  double last_fitness_ = 0.0;                // lidar_only: the last scan's matched share
+  int start_scans_ = 0;      // scans since initialisation, up to the bootstrap count
+  int bootstrap_scans_ = 0;  // scans inserted so far, up to the bootstrap count
+  std::vector<Eigen::Vector3d> imu_weak_directions_;  // world frame, ImuTrustParams
+  ConstantVelocityModel motion_model_;                // lidar_only: the registered poses so far
+  std::unique_ptr<CoarseAlignment> coarse_;           // lidar_only with a coarse_scale above 1
+  double last_fitness_ = 0.0;                         // lidar_only: the last scan's matched share
   std::vector<std::string> pending_warnings_;
   std::vector<Estimate> queue_;
   Callback callback_;

@@ -93,8 +93,21 @@ struct EstimatorParams {
   WeakDirectionParams weak_directions;
 };
 
+// Direction-aware IMU trust. Along a translation direction the LiDAR hardly measures (a
+// tunnel's axis), its residuals still pull a little, and summed over thousands of points that
+// outweighs an IMU factor built from a conservative accelerometer noise: the position is pinned
+// to the map and the bias absorbs the motion. Along the directions the last registered scan's
+// LiDAR Hessian marks weak (lio/weak_directions.h, H_tt's condition), the preintegration takes
+// the accelerometer noise density as weak_acc_noise_scale * imu.acc_noise (core/preintegration.h
+// AccNoiseShape); across them, and everywhere the geometry is good, it is unchanged. 1: off.
+struct ImuTrustParams {
+  double weak_acc_noise_scale = 1.0;
+  WeakDirectionParams directions{true, 30.0, 10.0};
+};
+
 struct OdometryParams {
   ImuNoiseParams imu;
+  ImuTrustParams imu_trust;
   ImuInitParams init;
   Eigen::Isometry3d T_imu_lidar = Eigen::Isometry3d::Identity();
   double max_imu_gap = 0.05;  // s: a larger gap between IMU samples is reported

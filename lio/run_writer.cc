@@ -214,7 +214,8 @@ void RunWriter::Add(const Estimate& e) {
 std::string RunWriter::OneLineSummary() const {
   std::ostringstream ss;
   ss << totals_.size() << " scans (" << gated_ << " gated, " << forced_ << " forced, " << imu_only_
-     << " not registered, " << resets_.size() << (resets_.size() == 1 ? " restart" : " restarts") << ")";
+     << " not registered, " << resets_.size() << (resets_.size() == 1 ? " restart" : " restarts")
+     << ")";
   if (!totals_.empty()) ss << ", " << Fixed(Percentile(totals_, 0.5), 1) << " ms a scan (median)";
   return ss.str();
 }

@@ -12,8 +12,8 @@ ImuPropagation::ImuPropagation(const NavState& start, const std::vector<ImuSampl
 
 ImuPropagation::ImuPropagation(const NavState& start, const std::vector<ImuSample>& samples,
                                double t_end, const ImuNoiseParams& noise,
-                               const Eigen::Vector3d& gravity)
-    : preintegration_(start.bias_acc, start.bias_gyro, noise), end_(start) {
+                               const Eigen::Vector3d& gravity, const AccNoiseShape& shape)
+    : preintegration_(start.bias_acc, start.bias_gyro, noise, shape), end_(start) {
   poses_.push_back({start.time, start.q_world_imu, start.p_world_imu});
   if (t_end > start.time) {
     preintegration_.IntegrateSamples(samples, start.time, t_end, [&](double t) {

@@ -24,7 +24,8 @@ class ImuPropagation {
   ImuPropagation(const NavState& start, const std::vector<ImuSample>& samples, double t_end,
                  const ImuNoiseParams& noise);
   ImuPropagation(const NavState& start, const std::vector<ImuSample>& samples, double t_end,
-                 const ImuNoiseParams& noise, const Eigen::Vector3d& gravity);
+                 const ImuNoiseParams& noise, const Eigen::Vector3d& gravity,
+                 const AccNoiseShape& shape = {});
 
   const Preintegration& preintegration() const { return preintegration_; }
   // The predicted state at t_end.

@@ -181,5 +181,79 @@ TEST(Preintegration, CovarianceMatchesMonteCarlo) {
   }
 }
 
+// A lower accelerometer noise along a direction of the start frame, turning with the body:
+// the model covariance agrees with Monte Carlo runs whose noise is shaped the same way.
+TEST(Preintegration, ShapedAccelerometerNoiseMatchesMonteCarlo) {
+  ImuNoiseParams noise;
+  noise.acc_noise = 0.05;
+  noise.gyro_noise = 0.005;
+  noise.acc_bias_walk = 0.05;
+  noise.gyro_bias_walk = 0.005;
+  AccNoiseShape shape;
+  shape.directions = {Vector3d(1, 1, 0).normalized()};
+  shape.scale = 0.3;
+  const double h = 0.01;
+  const int steps = 50, runs = 2000;
+  const auto truth = WavySamples(steps * h, 1.0 / h);
+
+  Preintegration nominal(Vector3d::Zero(), Vector3d::Zero(), noise, shape);
+  for (int k = 0; k < steps; ++k) nominal.IntegrateMeasurement(h, truth[k].acc, truth[k].gyro);
+
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  auto randn = [&]() { return Vector3d(n01(rng), n01(rng), n01(rng)); };
+  Matrix3d mc_vv = Matrix3d::Zero();
+  Vector3d mean = Vector3d::Zero();
+  std::vector<Vector3d> errors;
+  for (int r = 0; r < runs; ++r) {
+    Preintegration noisy(Vector3d::Zero(), Vector3d::Zero(), noise);
+    for (int k = 0; k < steps; ++k) {
+      const Vector3d d = noisy.delta_q().conjugate() * shape.directions[0];  // this step's body
+      Vector3d n = randn();
+      n -= (1.0 - shape.scale) * d.dot(n) * d;
+      noisy.IntegrateMeasurement(h, truth[k].acc + n * noise.acc_noise / std::sqrt(h),
+                                 truth[k].gyro);
+    }
+    errors.push_back(nominal.delta_v() - noisy.delta_v());
+    mean += errors.back() / runs;
+  }
+  for (const Vector3d& e : errors) mc_vv += (e - mean) * (e - mean).transpose() / (runs - 1);
+  // Only the accelerometer noise was simulated: the velocity block's share of it.
+  Preintegration unshaped(Vector3d::Zero(), Vector3d::Zero(), noise);
+  for (int k = 0; k < steps; ++k) unshaped.IntegrateMeasurement(h, truth[k].acc, truth[k].gyro);
+  ImuNoiseParams acc_only = noise;
+  acc_only.gyro_noise = acc_only.acc_bias_walk = acc_only.gyro_bias_walk = 1e-12;
+  Preintegration model(Vector3d::Zero(), Vector3d::Zero(), acc_only, shape);
+  for (int k = 0; k < steps; ++k) model.IntegrateMeasurement(h, truth[k].acc, truth[k].gyro);
+  const Matrix3d P = model.covariance().block<3, 3>(kPreV, kPreV);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(mc_vv(i, i) / P(i, i), 1.0, 0.15) << "variance " << i;
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(mc_vv(i, j) / std::sqrt(P(i, i) * P(j, j)),
+                  P(i, j) / std::sqrt(P(i, i) * P(j, j)), 0.12);
+    }
+  }
+  // Along the direction the velocity is known better than without the shape; across, alike.
+  const Vector3d d = shape.directions[0], across = Vector3d(1, -1, 0).normalized();
+  const Matrix3d U = unshaped.covariance().block<3, 3>(kPreV, kPreV);
+  const Matrix3d S = nominal.covariance().block<3, 3>(kPreV, kPreV);
+  EXPECT_LT(d.dot(S * d), 0.5 * d.dot(U * d));
+  EXPECT_NEAR(across.dot(S * across) / across.dot(U * across), 1.0, 0.2);
+}
+
+TEST(Preintegration, AnInactiveShapeChangesNoBit) {
+  const ImuNoiseParams noise;
+  AccNoiseShape scale_one;
+  scale_one.directions = {Vector3d::UnitX()};
+  const auto samples = WavySamples(0.2, 200.0);
+  Preintegration a(Vector3d::Zero(), Vector3d::Zero(), noise);
+  Preintegration b(Vector3d::Zero(), Vector3d::Zero(), noise, scale_one);
+  for (const ImuSample& s : samples) {
+    a.IntegrateMeasurement(0.005, s.acc, s.gyro);
+    b.IntegrateMeasurement(0.005, s.acc, s.gyro);
+  }
+  EXPECT_TRUE((a.covariance().array() == b.covariance().array()).all());
+}
+
 }  // namespace
 }  // namespace ealio
