@@ -10,6 +10,7 @@
 #include <rosbag/bag.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include "io/io_error.h"
 
@@ -41,12 +42,13 @@ struct BagWriter::Impl {
   }
 
   template <typename M>
-  void Write(const std::string& topic, double t, const M& msg) {
+  void Write(const std::string& topic, double t, const M& msg,
+             const boost::shared_ptr<ros::M_string>& connection_header = nullptr) {
     if (!open) throw IoError(IoErrorCode::kWriteFailed, "bag '" + path + "' is closed");
     const ros::Time stamp = Stamp(next_record_time.value_or(t));
     next_record_time.reset();
     try {
-      bag.write(topic, stamp, msg);
+      bag.write(topic, stamp, msg, connection_header);
     } catch (const std::exception& e) {
       throw IoError(IoErrorCode::kWriteFailed,
                     "bag '" + path + "': writing " + topic + " failed: " + e.what());
@@ -206,6 +208,31 @@ void BagWriter::WriteImu(const std::string& topic, const ImuSample& sample,
   msg.angular_velocity = ToVector3(sample.gyro);
   msg.linear_acceleration = ToVector3(sample.acc * acc_scale);
   impl_->Write(topic, sample.time, msg);
+}
+
+void BagWriter::WriteTransforms(const std::string& topic,
+                                const std::vector<FrameTransform>& transforms, double t,
+                                bool latched) {
+  tf2_msgs::TFMessage msg;
+  for (const FrameTransform& f : transforms) {
+    geometry_msgs::TransformStamped m;
+    m.header = impl_->Header(topic, t, f.parent);
+    m.child_frame_id = f.child;
+    m.transform.translation = ToVector3(f.T_parent_child.translation());
+    m.transform.rotation = ToQuaternion(Eigen::Quaterniond(f.T_parent_child.linear()));
+    msg.transforms.push_back(m);
+  }
+  boost::shared_ptr<ros::M_string> header;
+  if (latched) {  // the fields rosbag record copies from a latched publisher's connection
+    using namespace ros::message_traits;
+    header = boost::make_shared<ros::M_string>();
+    (*header)["type"] = DataType<tf2_msgs::TFMessage>::value();
+    (*header)["md5sum"] = MD5Sum<tf2_msgs::TFMessage>::value();
+    (*header)["message_definition"] = Definition<tf2_msgs::TFMessage>::value();
+    (*header)["callerid"] = "/ealio";
+    (*header)["latching"] = "1";
+  }
+  impl_->Write(topic, t, msg, header);
 }
 
 void BagWriter::WritePose(const std::string& topic, const StampedPose& pose,

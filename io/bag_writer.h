@@ -6,10 +6,12 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/types.h"
 #include "io/livox_message.h"
 #include "io/point_cloud.h"
+#include "io/tf_message.h"
 
 namespace ealio::io {
 
@@ -51,6 +53,12 @@ class BagWriter {
   // nav_msgs/Odometry of an estimate (pose and twist in the world frame).
   void WriteOdometry(const std::string& topic, const NavState& state, const std::string& frame_id,
                      const std::string& child_frame_id);
+
+  // tf2_msgs/TFMessage of `transforms`, recorded and stamped at `t`. `latched` marks the
+  // connection as rosbag record marks a latched publisher's (/tf_static): "latching=1" and a
+  // callerid in its connection header.
+  void WriteTransforms(const std::string& topic, const std::vector<FrameTransform>& transforms,
+                       double t, bool latched);
 
   // Any PointCloud2 layout (other drivers' conventions, padded points), recorded at its stamp.
   void WriteCloud(const std::string& topic, const RawCloud& cloud);
