@@ -87,7 +87,7 @@ BagInfo ReadBagInfo(const std::string& path) {
     ++info.messages;
     const std::string what = "bag '" + path + "' topic " + ti.topic;
     std::uint64_t dropped = 0;
-    if (ti.type == DataTypeName(MessageType::kLivoxCustom)) {
+    if (CarriesType(MessageType::kLivoxCustom, ti.type, msg.connection->md5sum)) {
       ti.lidar = true;
       AddScan(DecodeLivoxCloud(DecodeLivox(msg.data, what), what, &dropped), true, &ti);
     } else if (ti.type == DataTypeName(MessageType::kPointCloud2)) {

@@ -74,7 +74,7 @@ struct BagReader::Impl {
 
   void CheckType(const BagConnection& c) {
     const MessageType want = expected.at(c.topic);
-    if (c.type != DataTypeName(want) || c.md5sum != Md5Sum(want)) {
+    if (!CarriesType(want, c.type, c.md5sum)) {
       throw IoError(IoErrorCode::kWrongType, "bag '" + path + "': topic " + c.topic + " has type " +
                                                  c.type + " (md5 " + c.md5sum + "), expected " +
                                                  DataTypeName(want));

@@ -118,6 +118,12 @@ const char* Md5Sum(MessageType type) {
   return "";
 }
 
+bool CarriesType(MessageType type, const std::string& datatype, const std::string& md5sum) {
+  if (md5sum != Md5Sum(type)) return false;
+  return datatype == DataTypeName(type) ||
+         (type == MessageType::kLivoxCustom && datatype == "livox_ros_driver2/CustomMsg");
+}
+
 ImuSample DecodeImu(std::vector<std::uint8_t>& bytes, double acc_scale, const std::string& what) {
   const auto msg = Deserialize<sensor_msgs::Imu>(bytes, what);
   ImuSample s;

@@ -17,6 +17,9 @@ enum class MessageType { kImu, kPointCloud2, kLivoxCustom, kPoseStamped, kOdomet
 // ROS datatype name ("sensor_msgs/Imu") and md5sum of a supported type.
 const char* DataTypeName(MessageType type);
 const char* Md5Sum(MessageType type);
+// Whether a connection of `datatype` and `md5sum` carries `type`: its own name, or for
+// kLivoxCustom also livox_ros_driver2/CustomMsg, whose definition (and md5sum) is v1's.
+bool CarriesType(MessageType type, const std::string& datatype, const std::string& md5sum);
 
 // Each throws IoError(kCorrupt) naming `what` if the bytes do not deserialize (too short,
 // or an array longer than the message).
