@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <set>
 
+#include "io/config_dir.h"
 #include "sim/constants.h"
 #include "sim/path_spline.h"
 #include "sim/random.h"
@@ -273,16 +274,7 @@ SceneSpec LoadSceneFile(const std::string& file) {
   return spec;
 }
 
-std::string DefaultConfigDir() {
-  if (const char* env = std::getenv("EALIO_CONFIG_DIR"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  namespace fs = std::filesystem;
-  for (const char* dir : {EALIO_SIM_CONFIG_DIR, EALIO_SIM_INSTALL_CONFIG_DIR}) {
-    if (*dir != '\0' && fs::is_directory(fs::path(dir) / "scenes")) return dir;
-  }
-  return "config";
-}
+std::string DefaultConfigDir() { return io::ShippedConfigDir(); }
 
 std::string ResolveSceneFile(const std::string& name_or_path, const std::string& config_dir) {
   namespace fs = std::filesystem;

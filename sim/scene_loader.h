@@ -25,8 +25,7 @@ struct SceneSpec {
 
 SceneSpec LoadSceneFile(const std::string& file);
 
-// The directory holding scenes/ and suites/: $EALIO_CONFIG_DIR if set, else the source
-// tree's config/ (compiled in), else the installed share/ealio/config.
+// The directory holding scenes/ and suites/: io::ShippedConfigDir().
 std::string DefaultConfigDir();
 // A scene name ("garden") resolves to <config_dir>/scenes/garden.yaml; a path ending in
 // .yaml is taken as is. Throws SimError if the file does not exist (listing known scenes).
