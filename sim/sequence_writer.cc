@@ -114,6 +114,18 @@ void WriteMeta(const std::string& path, const SequenceSpec& spec, const SceneSpe
   if (!f) throw SimError(path + ": cannot write");
 }
 
+// The rig's extrinsics as a ROS driver stack latches them on /tf_static: every sensor frame
+// a child of the body frame, so a reader chains any LiDAR to any IMU through it.
+std::vector<io::FrameTransform> RigTransforms(const Rig& rig) {
+  std::vector<io::FrameTransform> out;
+  for (const ImuMount& m : rig.imus) {
+    if (m.frame_id != rig.body_frame) out.push_back({rig.body_frame, m.frame_id, m.T_body_imu});
+  }
+  for (const LidarMount& m : rig.lidars)
+    out.push_back({rig.body_frame, m.frame_id, m.T_body_lidar});
+  return out;
+}
+
 StampedPose ToStamped(const Eigen::Isometry3d& T, double time) {
   StampedPose p;
   p.time = time;
@@ -166,6 +178,8 @@ SequenceOutput GenerateSequence(const SequenceSpec& spec_in, const std::string& 
   out.meta = (fs::path(out_dir) / "meta.yaml").string();
   io::BagWriter bag(out.bag, io::BagCompression::kLz4);
   io::TumWriter tum(out.ground_truth);
+  // First, at the first stamp: the bag's start and every other message stay as they were.
+  bag.WriteTransforms(io::kTfStaticTopic, RigTransforms(rig), spec.time_offset, true);
 
   // Merge the streams in time order: each stream's next event time; a LiDAR frame is
   // written when it is complete (at its end), stamped with its start.
