@@ -231,8 +231,7 @@ void ReadGuard(YamlReader& r, GuardParams* g) {
 // Keys without a safe default: an identity extrinsic or a missing topic would run without
 // a word and give a wrong trajectory.
 void RequireKeys(const YamlReader& r) {
-  for (const char* key : {"input.lidar_topic", "input.imu_topic", "input.imu_acc_unit",
-                          "extrinsics.imu_lidar.translation", "extrinsics.imu_lidar.rotation"}) {
+  for (const std::string& key : SensorKeys()) {
     if (!r.Has(key)) throw ConfigError(r.name() + ": missing required key '" + key + "'");
   }
 }
@@ -408,7 +407,7 @@ void CheckRanges(const std::string& file, const Config& c) {
   CheckAdaptationRanges(k, c.odometry);
 }
 
-Config FromReader(YamlReader& r) {
+Config FromReader(YamlReader& r, bool require_sensor_keys) {
   Config c;
   r.Read("name", &c.name);
   r.Read("threads", &c.odometry.threads);
@@ -424,7 +423,7 @@ Config FromReader(YamlReader& r) {
   ReadGuard(r, &c.odometry.guard);
   r.CheckAllKeysUsed();
   // After the unknown keys: a misspelt key is named as such, not as the required one missed.
-  RequireKeys(r);
+  if (require_sensor_keys) RequireKeys(r);
   CheckRanges(r.name(), c);
   ApplyMode(c.odometry.estimator.mode, &c.odometry);
   return c;
@@ -439,14 +438,21 @@ Mode ParseMode(const std::string& name) {
   throw ConfigError("unknown mode '" + name + "', expected baseline, angle or full");
 }
 
-Config LoadConfig(const std::string& path) {
-  YamlReader r(path);
-  return FromReader(r);
+const std::vector<std::string>& SensorKeys() {
+  static const std::vector<std::string> keys = {
+      "input.lidar_topic", "input.imu_topic", "input.imu_acc_unit",
+      "extrinsics.imu_lidar.translation", "extrinsics.imu_lidar.rotation"};
+  return keys;
 }
 
-Config ParseConfig(const std::string& text, const std::string& name) {
+Config LoadConfig(const std::string& path, bool require_sensor_keys) {
+  YamlReader r(path);
+  return FromReader(r, require_sensor_keys);
+}
+
+Config ParseConfig(const std::string& text, const std::string& name, bool require_sensor_keys) {
   YamlReader r(text, name);
-  return FromReader(r);
+  return FromReader(r, require_sensor_keys);
 }
 
 }  // namespace ealio::lio

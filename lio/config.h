@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "io/bag_reader.h"
 #include "lio/odometry_params.h"
@@ -21,10 +22,16 @@ struct Config {
   OdometryParams odometry;
 };
 
+// The keys without a safe default (the topics, the IMU unit, the LiDAR extrinsic): a file
+// must give them unless `require_sensor_keys` is false, which leaves their defaults for the
+// caller to replace (ealio_run infers them from the bag, lio/config_inference.h).
+const std::vector<std::string>& SensorKeys();
+
 // Throws ConfigError.
-Config LoadConfig(const std::string& path);
+Config LoadConfig(const std::string& path, bool require_sensor_keys = true);
 // The same from YAML text (tests); `name` stands for the file in messages.
-Config ParseConfig(const std::string& text, const std::string& name);
+Config ParseConfig(const std::string& text, const std::string& name,
+                   bool require_sensor_keys = true);
 
 // "baseline", "angle" or "full"; throws ConfigError otherwise.
 Mode ParseMode(const std::string& name);

@@ -105,6 +105,18 @@ void YamlReader::CheckKeys() const {
 
 YamlReader::~YamlReader() = default;
 
+std::vector<std::pair<std::string, std::string>> YamlReader::LeafTexts() const {
+  std::vector<std::string> leaves;
+  if (root_->IsMap()) CollectLeaves(*root_, "", name_, 0, &leaves);
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& key : leaves) {
+    YAML::Emitter e;
+    e << YAML::Flow << *Find(key);
+    out.emplace_back(key, e.c_str());
+  }
+  return out;
+}
+
 std::unique_ptr<YAML::Node> YamlReader::Find(const std::string& key) const {
   // YAML::Node assignment rebinds in yaml-cpp, so walk with fresh nodes, never by assignment.
   std::vector<YAML::Node> path{*root_};

@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,6 +51,10 @@ class YamlReader {
   // Reads a string that must be one of `choices`.
   bool ReadChoice(const std::string& key, const std::vector<std::string>& choices,
                   std::string* value);
+
+  // Every leaf key of the file (dotted), in the file's order, with its value as flow YAML
+  // as the file writes it (a number keeps its digits, a list its items').
+  std::vector<std::pair<std::string, std::string>> LeafTexts() const;
 
   // Throws ConfigError naming the first key present in the file that was never read.
   void CheckAllKeysUsed() const;
