@@ -100,9 +100,9 @@ void CheckFreeSpace(const std::string& dir, std::uint64_t bytes, const std::stri
 }  // namespace
 
 const std::vector<std::string>& RunWriter::RunOutputs() {
-  static const std::vector<std::string> names = {"trajectory.tum",  "scans.csv",    "summary.json",
-                                                 "map.pcd",         "odometry.bag", "ape.json",
-                                                 "ape_per_pose.csv"};
+  static const std::vector<std::string> names = {
+      "trajectory.tum", "scans.csv", "summary.json",     "map.pcd",
+      "odometry.bag",   "ape.json",  "ape_per_pose.csv", "config_used.yaml"};
   return names;
 }
 
@@ -219,12 +219,23 @@ std::string RunWriter::OneLineSummary() const {
   return ss.str();
 }
 
+void RunWriter::WriteConfigUsed(const std::string& yaml) {
+  WriteFileAtomically(dir_ + "/config_used.yaml", yaml);
+}
+
+std::string RunWriter::InferredJson() const {
+  std::string out;
+  for (const std::string& key : info_.inferred) out += (out.empty() ? "" : ", ") + JsonString(key);
+  return out;
+}
+
 void RunWriter::WriteSummary(const std::string& status, const std::vector<std::string>& notes) {
   const double n = std::max<size_t>(1, totals_.size());
   const double duration = last_time_ - first_time_;
   std::ostringstream j;
   j << "{\n  \"status\": " << JsonString(status) << ",\n  \"bag\": " << JsonString(info_.bag)
-    << ",\n  \"config\": " << JsonString(info_.config)
+    << ",\n  \"config\": " << JsonString(info_.config) << ",\n  \"inferred\": [" << InferredJson()
+    << "]"
     << ",\n  \"mode\": " << JsonString(info_.mode)
     << ",\n  \"trajectory_frame\": " << JsonString(info_.frame)
     << ",\n  \"window_size\": " << info_.window_size << ",\n  \"scans\": " << totals_.size()

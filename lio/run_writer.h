@@ -29,6 +29,7 @@ struct RunInfo {
   std::string mode;
   std::string frame;  // the frame trajectory.tum is of: imu, lidar or gt
   int window_size = 1;
+  std::vector<std::string> inferred;  // the config keys read off the bag (config_used.yaml)
 };
 
 class RunWriter {
@@ -47,6 +48,8 @@ class RunWriter {
   static const std::vector<std::string>& RunOutputs();
 
   void Add(const Estimate& estimate);
+  // Writes config_used.yaml, the complete configuration of the run.
+  void WriteConfigUsed(const std::string& yaml);
   // Rewrites summary.json with `status` ("running", "completed", "degraded", "failed",
   // "interrupted", "error: ...").
   void WriteSummary(const std::string& status, const std::vector<std::string>& notes = {});
@@ -93,6 +96,7 @@ class RunWriter {
   std::vector<double> totals_;  // per-scan total ms
   StageTimings sums_;
   std::string ResetEventsJson() const;
+  std::string InferredJson() const;
   double StampTime(std::uint32_t stamp) const;  // NaN for a stamp no scan accounts for
 
   int gated_ = 0, forced_ = 0, imu_only_ = 0, warnings_ = 0;
