@@ -1,7 +1,10 @@
 // ealio_run: runs the odometry on a bag file and writes a run folder.
 //
-//   ealio_run --bag B --config C --out DIR [--mode full] [--start S --duration D]
-//             [--frame imu|lidar|gt] [--write_bag]
+//   ealio_run --bag B [--config C] --out DIR [--mode full] [--start S --duration D]
+//             [--frame imu|lidar|gt] [--write_bag] [--lidar_topic T] [--imu_topic T]
+//
+// Without --config (or where C leaves sensor keys out) the sensor keys are inferred from the
+// bag (lio/config_inference.h); DIR/config_used.yaml is the complete configuration used.
 //
 // Exit codes (README, "Exit codes"): 0 the run is what was asked (summary "completed"); 1 an
 // input or run error (bad bag, write failure); 2 bad arguments or config, or a folder another
@@ -34,15 +37,20 @@
 #include "apps/flags.h"
 #include "io/bag_reader.h"
 #include "io/bag_writer.h"
+#include "io/config_dir.h"
 #include "io/io_error.h"
 #include "lio/config.h"
+#include "lio/config_inference.h"
+#include "lio/config_writer.h"
 #include "lio/imu_initializer.h"
 #include "lio/memory_retention.h"
 #include "lio/odometry.h"
 #include "lio/run_writer.h"
 
 DEFINE_string(bag, "", "input ROS1 bag");
-DEFINE_string(config, "", "YAML configuration (config/*.yaml)");
+DEFINE_string(config, "", "YAML configuration (config/*.yaml); without it, inferred from the bag");
+DEFINE_string(lidar_topic, "", "the LiDAR topic (default: the config's, or inferred)");
+DEFINE_string(imu_topic, "", "the IMU topic (default: the config's, or inferred)");
 DEFINE_string(out, "", "output run folder");
 DEFINE_string(mode, "", "baseline, angle or full (default: the config's estimator.mode)");
 DEFINE_double(start, -1.0, "seconds after the bag's start to begin (default: the config's)");
@@ -93,6 +101,7 @@ void InstallSignalHandlers() {
 }
 
 struct Args {
+  ealio::lio::ResolvedConfig resolved;  // config_used.yaml
   ealio::lio::Config config;
   Eigen::Isometry3d T_imu_out = Eigen::Isometry3d::Identity();
 };
@@ -108,9 +117,23 @@ void CheckSeconds(const char* name, double value) {
   }
 }
 
+// The flags that set configuration keys, written into config_used.yaml as such.
+std::vector<std::pair<std::string, std::string>> FlagOverrides() {
+  std::vector<std::pair<std::string, std::string>> o;
+  if (!FLAGS_mode.empty())
+    o.emplace_back("estimator.mode", ToString(ealio::lio::ParseMode(FLAGS_mode)));
+  if (FlagGiven("start")) o.emplace_back("input.start", ealio::lio::YamlNumber(FLAGS_start));
+  if (FlagGiven("duration"))
+    o.emplace_back("input.duration", ealio::lio::YamlNumber(FLAGS_duration));
+  if (FlagGiven("window_size"))
+    o.emplace_back("estimator.window_size", std::to_string(FLAGS_window_size));
+  if (FlagGiven("threads")) o.emplace_back("threads", std::to_string(FLAGS_threads));
+  return o;
+}
+
 Args ParseArgs() {
-  if (FLAGS_bag.empty() || FLAGS_config.empty() || FLAGS_out.empty()) {
-    throw std::invalid_argument("--bag, --config and --out are required (see --help)");
+  if (FLAGS_bag.empty() || FLAGS_out.empty()) {
+    throw std::invalid_argument("--bag and --out are required (see --help)");
   }
   CheckSeconds("start", FLAGS_start);
   CheckSeconds("duration", FLAGS_duration);
@@ -126,22 +149,18 @@ Args ParseArgs() {
     throw std::invalid_argument("--min_lidar_share must be in [0, 1]");
   }
   Args a;
-  a.config = ealio::lio::LoadConfig(FLAGS_config);
-  if (!FLAGS_mode.empty()) {
-    ealio::lio::ApplyMode(ealio::lio::ParseMode(FLAGS_mode), &a.config.odometry);
-  }
+  a.resolved =
+      ealio::lio::ResolveConfig({FLAGS_bag, FLAGS_config, FLAGS_lidar_topic, FLAGS_imu_topic,
+                                 FlagOverrides(), ealio::io::ShippedConfigDir()});
+  a.config = a.resolved.config;
   // The ground truth is for evaluation only: the odometry never reads it, so a bag without
   // it runs all the same.
   a.config.input.gt_topic.clear();
-  if (FlagGiven("start")) a.config.input.start = FLAGS_start;
-  if (FlagGiven("duration")) a.config.input.duration = FLAGS_duration;
-  if (FlagGiven("window_size")) a.config.odometry.estimator.window_size = FLAGS_window_size;
-  if (FlagGiven("threads")) a.config.odometry.threads = FLAGS_threads;
   if (FLAGS_frame == "lidar") {
     a.T_imu_out = a.config.odometry.T_imu_lidar;
   } else if (FLAGS_frame == "gt") {
     if (!a.config.has_imu_gt) {
-      throw std::invalid_argument("--frame gt needs extrinsics.imu_gt in " + FLAGS_config);
+      throw std::invalid_argument("--frame gt needs extrinsics.imu_gt in the config");
     }
     a.T_imu_out = a.config.T_imu_gt;
   } else if (FLAGS_frame != "imu") {
@@ -389,7 +408,7 @@ std::string JudgeCompletedRun(const ealio::lio::RunWriter& writer,
 }  // namespace
 
 int main(int argc, char** argv) {
-  ealio::apps::ParseFlags(&argc, &argv, "ealio_run --bag B --config C --out DIR [--mode full]",
+  ealio::apps::ParseFlags(&argc, &argv, "ealio_run --bag B [--config C] --out DIR [--mode full]",
                           __FILE__);
   InstallSignalHandlers();
   ealio::lio::RetainFreedMemory();  // no page faults on every scan's buffers
@@ -399,6 +418,10 @@ int main(int argc, char** argv) {
   try {
     g_terminal.Init(FLAGS_progress);
     args = ParseArgs();
+    std::cerr << ealio::lio::DescribeInference(args.resolved);
+  } catch (const ealio::io::IoError& e) {  // the bag the configuration is read from
+    std::cerr << "ealio_run: " << e.what() << "\n";
+    return kExitInputError;
   } catch (const std::exception& e) {
     std::cerr << "ealio_run: " << e.what() << "\n";
     return kExitUsageError;
@@ -406,7 +429,8 @@ int main(int argc, char** argv) {
   try {  // the modules' own checks of their parameters, which the config's ranges cover
     odometry = std::make_unique<ealio::lio::Odometry>(args.config.odometry);
   } catch (const std::exception& e) {
-    std::cerr << "ealio_run: " << FLAGS_config << ": " << e.what() << "\n";
+    std::cerr << "ealio_run: " << (FLAGS_config.empty() ? "config_used.yaml" : FLAGS_config) << ": "
+              << e.what() << "\n";
     return kExitUsageError;
   }
   std::unique_ptr<ealio::lio::RunWriter> writer;
@@ -416,10 +440,16 @@ int main(int argc, char** argv) {
   std::string status;
   std::vector<std::string> notes;
   try {
-    ealio::lio::RunInfo info{FLAGS_bag, FLAGS_config,
-                             ealio::lio::ToString(args.config.odometry.estimator.mode), FLAGS_frame,
-                             args.config.odometry.estimator.window_size};
+    ealio::lio::RunInfo info{FLAGS_bag,
+                             FLAGS_config,
+                             ealio::lio::ToString(args.config.odometry.estimator.mode),
+                             FLAGS_frame,
+                             args.config.odometry.estimator.window_size,
+                             {}};
+    for (const auto& k : args.resolved.inferred) info.inferred.push_back(k.key);
     writer = std::make_unique<ealio::lio::RunWriter>(FLAGS_out, info, args.T_imu_out);
+    writer->WriteConfigUsed(args.resolved.yaml);
+    for (size_t i = 0; i < args.resolved.warnings.size(); ++i) writer->CountWarning();
     std::unique_ptr<ealio::io::BagWriter> bag_out;
     if (FLAGS_write_bag) {  // small uncompressed chunks: a killed run keeps all but the last
       bag_out = std::make_unique<ealio::io::BagWriter>(
