@@ -17,6 +17,25 @@ struct TopicState {
   std::vector<double> acc_norms;
 };
 
+// A cut or damaged bag is probed up to the damage, which the run's reader reports again.
+bool NextBeforeDamage(BagSource* source, SourceMessage* msg, std::string* damage) {
+  try {
+    return source->Next(msg);
+  } catch (const IoError& e) {
+    if (e.code() != IoErrorCode::kTruncated && e.code() != IoErrorCode::kCorrupt) throw;
+    *damage = e.what();
+    return false;
+  }
+}
+
+void Classify(const BagConnection& c, ProbedTopic* t) {
+  t->topic = c.topic;
+  t->type = c.type;
+  t->lidar = IsLidarType(c.type);
+  t->livox_custom = t->lidar && c.type != DataTypeName(MessageType::kPointCloud2);
+  t->imu = IsImuType(c.type);
+}
+
 double ShareBehind(const LidarScan& scan) {
   if (scan.points.empty()) return 0.0;
   const auto behind = std::count_if(scan.points.begin(), scan.points.end(),
@@ -91,7 +110,8 @@ std::vector<FrameTransform> ReadTfStatic(const std::string& path) {
   std::vector<FrameTransform> out;
   auto source = OpenBagSource(path, {kTfStaticTopic}, SourceWindow{});
   SourceMessage msg;
-  while (source->Next(&msg)) {
+  std::string damage;
+  while (NextBeforeDamage(source.get(), &msg, &damage)) {
     if (msg.connection->type != TfDataTypeName()) continue;
     try {
       for (FrameTransform& f : DecodeTfMessage(msg.data, "bag '" + path + "' topic /tf_static")) {
@@ -102,14 +122,6 @@ std::vector<FrameTransform> ReadTfStatic(const std::string& path) {
     }
   }
   return out;
-}
-
-void Classify(const BagConnection& c, ProbedTopic* t) {
-  t->topic = c.topic;
-  t->type = c.type;
-  t->lidar = IsLidarType(c.type);
-  t->livox_custom = t->lidar && c.type != DataTypeName(MessageType::kPointCloud2);
-  t->imu = IsImuType(c.type);
 }
 
 }  // namespace
@@ -129,7 +141,7 @@ BagProbe ProbeBag(const std::string& path, double seconds) {
   std::map<std::string, TopicState> topics;
   bool tf_static = false;
   SourceMessage msg;
-  while (source->Next(&msg)) {
+  while (NextBeforeDamage(source.get(), &msg, &probe.damage)) {
     const BagConnection& c = *msg.connection;
     if (c.topic == kTfStaticTopic) {
       tf_static = true;

@@ -36,14 +36,15 @@ struct BagProbe {
   std::vector<ProbedTopic> topics;        // every topic of the bag, sorted by name
   std::vector<FrameTransform> tf_static;  // every message's, in record order
   std::vector<FrameTransform> tf;         // the window's, in record order
+  std::string damage;  // where a cut or damaged bag stopped the probe; "" for none
 };
 
 constexpr double kProbeSeconds = 10.0;
 constexpr double kStillSeconds = 1.0;  // the still start the accelerometer unit is read from
 
 // Reads the first `seconds` of the bag (and /tf_static whole). A message that does not
-// decode is passed over (the run's reader reports it). Throws IoError as OpenBagSource
-// does, and for damage before the window ends.
+// decode is passed over, and a cut or damaged bag is probed up to the damage (the run's
+// reader reports both). Throws IoError as OpenBagSource does.
 BagProbe ProbeBag(const std::string& path, double seconds = kProbeSeconds);
 
 // The LiDAR and IMU message types ealio reads, as bags name them.
