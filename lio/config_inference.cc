@@ -213,7 +213,10 @@ std::vector<std::string> Header(const InferenceRequest& request, const ResolvedC
   std::vector<std::string> h = {
       "ealio configuration of a run on " + request.bag + ": every key the reader knows.",
       "Passed back with --config it repeats the run exactly.",
-      "Keys marked 'inferred' were read from the bag; the others come from " + out.base + "."};
+      out.inferred.empty()
+          ? "Its keys come from " + out.base + "."
+          : "Keys marked 'inferred' were read from the bag; the others come from " + out.base +
+                "."};
   if (!request.overrides.empty()) h.push_back("Keys marked 'command line' were set by flags.");
   return h;
 }
