@@ -1,21 +1,50 @@
-// Prints a summary of a ROS1 bag, like `rosbag info`, with LiDAR statistics.
-//   ealio_bag_info --bag PATH
+// Prints a summary of a ROS1 bag, like `rosbag info`, with LiDAR statistics; or, with
+// --suggest-config, the configuration ealio_run would infer for it (its config_used.yaml).
+//   ealio_bag_info --bag PATH [--suggest-config [--lidar_topic T] [--imu_topic T]]
 #include <cstdio>
 
 #include <gflags/gflags.h>
 
 #include "apps/flags.h"
 #include "io/bag_info.h"
+#include "io/config_dir.h"
 #include "io/io_error.h"
+#include "lio/config_inference.h"
 
 DEFINE_string(bag, "", "the ROS1 bag (format 2.0) to summarise");
+DEFINE_bool(suggest_config, false,
+            "print the configuration ealio_run infers for the bag (--suggest-config too)");
+DEFINE_string(lidar_topic, "", "with --suggest-config: the LiDAR topic (default: inferred)");
+DEFINE_string(imu_topic, "", "with --suggest-config: the IMU topic (default: inferred)");
+
+namespace {
+
+// The config on stdout (to redirect into a file), what was inferred on stderr.
+int SuggestConfig() {
+  try {
+    const ealio::lio::ResolvedConfig r = ealio::lio::ResolveConfig(
+        {FLAGS_bag, "", FLAGS_lidar_topic, FLAGS_imu_topic, {}, ealio::io::ShippedConfigDir()});
+    std::fputs(ealio::lio::DescribeInference(r).c_str(), stderr);
+    std::fputs(r.yaml.c_str(), stdout);
+    return 0;
+  } catch (const ealio::io::IoError& e) {
+    std::fprintf(stderr, "ealio_bag_info: %s: %s\n", ealio::io::ToString(e.code()), e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ealio_bag_info: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  ealio::apps::ParseFlags(&argc, &argv, "ealio_bag_info --bag PATH", __FILE__);
+  ealio::apps::ParseFlags(&argc, &argv, "ealio_bag_info --bag PATH [--suggest-config]", __FILE__);
   if (FLAGS_bag.empty()) {
     std::fprintf(stderr, "ealio_bag_info: --bag PATH is required\n");
     return 2;
   }
+  if (FLAGS_suggest_config) return SuggestConfig();
   try {
     const ealio::io::BagInfo info = ealio::io::ReadBagInfo(FLAGS_bag);
     std::printf("path:      %s\n", info.path.c_str());
