@@ -1,0 +1,115 @@
+// ealio_run without a configuration: the simulated demo bag runs as with its shipped config,
+// config_used.yaml repeats the run, and what the bag cannot tell is refused clearly.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "../lio/sensor_bag.h"
+#include "../lio/sim_fixture.h"
+#include "lio/config.h"
+#include "test/common/run_command.h"
+
+namespace ealio {
+namespace {
+
+namespace fs = std::filesystem;
+
+using testing::CommandResult;
+
+CommandResult RunTool(const std::string& app, const std::string& args) {
+  return testing::RunCommand(std::string(EALIO_BINARY_DIR) + "/apps/" + app + " " + args);
+}
+
+std::string TempDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("ealio_zero_config_" + name + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir.string();
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// Four seconds of the short demo: without a config, with config/sim_avia.yaml, and with the
+// first run's config_used.yaml (which holds the --duration); every trajectory byte for byte
+// the same.
+TEST(EalioRunZeroConfig, TheDemoRunsAsWithItsShippedConfigAndConfigUsedRepeatsIt) {
+  const auto& seq = lio::testing::ShortDemoSequence();
+  const std::string zero = TempDir("zero"), shipped = TempDir("shipped"), again = TempDir("again");
+  const CommandResult r = RunTool(
+      "ealio_run", "--bag " + seq.output.bag + " --out " + zero + " --progress=false --duration 4");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("input.imu_acc_unit: g"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/tf_static, livox_imu -> livox_frame"), std::string::npos) << r.output;
+  const CommandResult s = RunTool(
+      "ealio_run", "--bag " + seq.output.bag + " --config " + EALIO_SOURCE_DIR +
+                       "/config/sim_avia.yaml --out " + shipped + " --progress=false --duration 4");
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  const CommandResult a =
+      RunTool("ealio_run", "--bag " + seq.output.bag + " --config " + zero +
+                               "/config_used.yaml --out " + again + " --progress=false");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const std::string trajectory = ReadText(zero + "/trajectory.tum");
+  EXPECT_GT(trajectory.size(), 1000u);
+  EXPECT_EQ(trajectory, ReadText(shipped + "/trajectory.tum"));
+  EXPECT_EQ(trajectory, ReadText(again + "/trajectory.tum"));
+  EXPECT_NE(ReadText(zero + "/summary.json").find("\"inferred\": [\"input.lidar_topic\""),
+            std::string::npos);
+  EXPECT_NE(ReadText(again + "/summary.json").find("\"inferred\": []"), std::string::npos);
+  // The shipped config's run writes its complete configuration too.
+  EXPECT_NO_THROW(lio::LoadConfig(shipped + "/config_used.yaml"));
+  for (const std::string& dir : {zero, shipped, again}) fs::remove_all(dir);
+}
+
+TEST(EalioRunZeroConfig, FlagsAreWrittenIntoConfigUsed) {
+  const auto& seq = lio::testing::ShortDemoSequence();
+  const std::string out = TempDir("flags");
+  const CommandResult r =
+      RunTool("ealio_run", "--bag " + seq.output.bag + " --out " + out +
+                               " --progress=false --duration 2.5 --mode baseline");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const lio::Config used = lio::LoadConfig(out + "/config_used.yaml");
+  EXPECT_EQ(used.input.duration, 2.5);
+  EXPECT_EQ(used.odometry.estimator.mode, lio::Mode::kBaseline);
+  fs::remove_all(out);
+}
+
+TEST(EalioRunZeroConfig, ABagWithoutAnImuIsRefused) {
+  const std::string bag = TempDir("no_imu") + ".bag", out = TempDir("no_imu_out");
+  lio::testing::WriteSensorBag(bag, lio::testing::SensorBag());
+  const CommandResult r = RunTool("ealio_run", "--bag " + bag + " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("input.imu: none"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(bag);
+}
+
+TEST(EalioRunZeroConfig, AMissingBagIsAnInputError) {
+  const CommandResult r =
+      RunTool("ealio_run", "--bag /nonexistent/x.bag --out " + TempDir("missing"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent/x.bag"), std::string::npos) << r.output;
+}
+
+TEST(EalioBagInfo, SuggestsTheConfigEalioRunWouldInfer) {
+  const auto& seq = lio::testing::ShortDemoSequence();
+  const std::string file = TempDir("suggested") + ".yaml";
+  const CommandResult r =
+      testing::RunCommand("(" + std::string(EALIO_BINARY_DIR) + "/apps/ealio_bag_info --bag " +
+                          seq.output.bag + " --suggest-config > " + file + ")");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("configuration read off the bag"), std::string::npos) << r.output;
+  const lio::Config c = lio::LoadConfig(file);
+  EXPECT_EQ(c.input.imu_topic, "/livox/imu");
+  EXPECT_NE(ReadText(file).find("# inferred: "), std::string::npos);
+  fs::remove(file);
+}
+
+}  // namespace
+}  // namespace ealio
