@@ -160,7 +160,7 @@ Args ParseArgs() {
     a.T_imu_out = a.config.odometry.T_imu_lidar;
   } else if (FLAGS_frame == "gt") {
     if (!a.config.has_imu_gt) {
-      throw std::invalid_argument("--frame gt needs extrinsics.imu_gt in the config");
+      throw std::invalid_argument("--frame gt needs extrinsics.imu_gt in " + FLAGS_config);
     }
     a.T_imu_out = a.config.T_imu_gt;
   } else if (FLAGS_frame != "imu") {
@@ -445,8 +445,7 @@ int main(int argc, char** argv) {
                              ealio::lio::ToString(args.config.odometry.estimator.mode),
                              FLAGS_frame,
                              args.config.odometry.estimator.window_size,
-                             {}};
-    for (const auto& k : args.resolved.inferred) info.inferred.push_back(k.key);
+                             args.resolved.InferredKeys()};
     writer = std::make_unique<ealio::lio::RunWriter>(FLAGS_out, info, args.T_imu_out);
     writer->WriteConfigUsed(args.resolved.yaml);
     for (size_t i = 0; i < args.resolved.warnings.size(); ++i) writer->CountWarning();

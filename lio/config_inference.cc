@@ -1,8 +1,6 @@
 #include "lio/config_inference.h"
 
 #include <algorithm>
-#include <filesystem>
-#include <map>
 #include <set>
 #include <sstream>
 
@@ -30,7 +28,6 @@ class Assembly {
  public:
   explicit Assembly(const std::vector<ConfigEntry>& defaults) : entries_(defaults) {}
 
-  bool Has(const std::string& key) const { return Find(key) != nullptr; }
   void Set(const std::string& key, const std::string& value, const std::string& comment) {
     ConfigEntry* e = Find(key);
     if (e == nullptr) throw ConfigError("unknown configuration key '" + key + "'");
@@ -60,12 +57,6 @@ class Assembly {
 std::vector<ConfigEntry> DefaultEntries() {
   const Config defaults;
   return ConfigEntries(defaults);
-}
-
-std::string Quoted(const std::string& s) {
-  Config c;
-  c.name = s;
-  return ConfigEntries(c).front().value;  // the writer's quoting
 }
 
 std::string TemplateFile(LidarKind kind) {
@@ -182,8 +173,8 @@ void InferSensorKeys(const InferenceRequest& request, const std::set<std::string
   const io::ProbedTopic& imu = Topic(probe, imu_name, "IMU");
   // The shipped file first: the keys read off the bag replace its values.
   if (request.config.empty()) UseShippedConfig(lidar, imu, request.config_dir, file, out);
-  if (lidar_choice.topic) inf.Add("input.lidar_topic", Quoted(lidar_name), lidar_choice.why);
-  if (imu_choice.topic) inf.Add("input.imu_topic", Quoted(imu_name), imu_choice.why);
+  if (lidar_choice.topic) inf.Add("input.lidar_topic", YamlString(lidar_name), lidar_choice.why);
+  if (imu_choice.topic) inf.Add("input.imu_topic", YamlString(imu_name), imu_choice.why);
   if (missing.count("input.lidar_format")) {
     inf.Add("input.lidar_format", lidar.livox_custom ? "livox" : "pointcloud2", lidar.type);
   }
@@ -241,14 +232,20 @@ ResolvedConfig ResolveConfig(const InferenceRequest& request) {
   const std::set<std::string> missing = Missing(request);
   if (!missing.empty()) InferSensorKeys(request, missing, &file, &out);
   if (!request.lidar_topic.empty()) {
-    file.Set("input.lidar_topic", Quoted(request.lidar_topic), "command line");
+    file.Set("input.lidar_topic", YamlString(request.lidar_topic), "command line");
   }
   if (!request.imu_topic.empty())
-    file.Set("input.imu_topic", Quoted(request.imu_topic), "command line");
+    file.Set("input.imu_topic", YamlString(request.imu_topic), "command line");
   for (const auto& [key, value] : request.overrides) file.Set(key, value, "command line");
   out.yaml = ConfigYaml(file.entries(), Header(request, out));
   out.config = ParseConfig(out.yaml, "config_used.yaml");
   return out;
+}
+
+std::vector<std::string> ResolvedConfig::InferredKeys() const {
+  std::vector<std::string> keys;
+  for (const InferredKey& k : inferred) keys.push_back(k.key);
+  return keys;
 }
 
 std::string DescribeInference(const ResolvedConfig& resolved) {
@@ -259,7 +256,7 @@ std::string DescribeInference(const ResolvedConfig& resolved) {
   for (const InferredKey& k : resolved.inferred) {
     std::string line = "  " + k.key + ": " + k.value;
     line += std::string(line.size() < 54 ? 54 - line.size() : 1, ' ');
-    s << line << "(" << k.why << ")\n";
+    s << line << "# " << k.why << "\n";
   }
   for (const std::string& w : resolved.warnings) s << "warning: " << w << "\n";
   return s.str();

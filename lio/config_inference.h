@@ -35,6 +35,8 @@ struct ResolvedConfig {
   std::vector<InferredKey> inferred;  // in the file's order
   std::vector<std::string> warnings;  // to print and count: a guessed extrinsic, a TF gap
   std::string base;                   // where the keys not inferred come from
+
+  std::vector<std::string> InferredKeys() const;
 };
 
 // Throws ConfigError (a bad config or override, or what the bag cannot tell: no IMU, an

@@ -13,7 +13,7 @@ class Writer {
   void Put(const std::string& key, double v) { Add(key, YamlNumber(v)); }
   void Put(const std::string& key, int v) { Add(key, std::to_string(v)); }
   void Put(const std::string& key, bool v) { Add(key, v ? "true" : "false"); }
-  void Put(const std::string& key, const std::string& v) { Add(key, Quoted(v)); }
+  void Put(const std::string& key, const std::string& v) { Add(key, YamlString(v)); }
   void Put(const std::string& key, const std::vector<double>& v) {
     std::string s;
     for (double x : v) s += (s.empty() ? "" : ", ") + YamlNumber(x);
@@ -39,14 +39,6 @@ class Writer {
  private:
   void Add(const std::string& key, const std::string& value) {
     entries.push_back({key, value, ""});
-  }
-  static std::string Quoted(const std::string& s) {
-    std::string out = "\"";
-    for (char ch : s) {
-      if (ch == '"' || ch == '\\') out += '\\';
-      out += ch;
-    }
-    return out + "\"";
   }
 };
 
@@ -222,6 +214,15 @@ std::vector<std::string> Sections(const std::string& key) {
 std::string Leaf(const std::string& key) { return key.substr(key.rfind('.') + 1); }
 
 }  // namespace
+
+std::string YamlString(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
 
 std::string YamlNumber(double v) {
   char text[32];

@@ -25,6 +25,8 @@ std::vector<ConfigEntry> ConfigEntries(const Config& c);
 std::string ConfigYaml(const std::vector<ConfigEntry>& entries,
                        const std::vector<std::string>& header);
 
+// A string as a double-quoted YAML scalar.
+std::string YamlString(const std::string& s);
 // A double as the shortest text that reads back as the same double ("0.04165", "1e-06").
 std::string YamlNumber(double v);
 

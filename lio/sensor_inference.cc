@@ -68,7 +68,7 @@ TopicChoice Wanted(const io::BagProbe& probe, const std::vector<const io::Probed
 std::string Alternatives(const std::vector<const io::ProbedTopic*>& all,
                          const io::ProbedTopic* chosen, const char* flag) {
   if (all.size() < 2) return "";
-  return "; also " + List(all, chosen) + " (choose with " + flag + ")";
+  return "; also " + List(all, chosen) + "; " + flag + " chooses";
 }
 
 }  // namespace
