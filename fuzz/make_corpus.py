@@ -11,6 +11,7 @@ spends its time mutating structure, not copying point arrays:
   fuzz_livox        serialized livox_ros_driver/CustomMsg
   fuzz_pointcloud2  serialized sensor_msgs/PointCloud2 in the layouts of the common drivers
                     (Velodyne, Ouster, Hesai, Livox), organized, big-endian, with NaN points
+  fuzz_tf           serialized tf2_msgs/TFMessage: the rig's /tf_static, one transform, none
   fuzz_config       config/*.yaml
 Files named regression_* are inputs that once crashed, hung or misled a target (see
 test/io/fuzz_regression_test.cc and test/lio/config_fuzz_regression_test.cc); they are kept.
@@ -135,6 +136,16 @@ def livox_seeds(bag, out):
     write(out + "/empty", cut_livox(raw, 0))
 
 
+def tf_seeds(bag, out):
+    raw = next(bag.read_messages(topics=["/tf_static"], raw=True)).message[1]
+    write(out + "/tf_static", raw)
+    count = struct.unpack_from("<I", raw, 0)[0]
+    # One TransformStamped: header (seq, stamp, frame_id), child_frame_id, 7 doubles.
+    end = read_string(raw, read_string(raw, 4 + 12)[1])[1] + 7 * 8
+    write(out + "/one", struct.pack("<I", 1) + raw[4:end] if count else raw)
+    write(out + "/empty", struct.pack("<I", 0))
+
+
 def small_bag(bag, path, compression, imu_as=None):
     """The first IMU samples, scans and poses of `bag`, scans cut to POINTS points."""
     counts = {"/livox/imu": 24, "/livox/lidar": 2, "/gt_poses": 3}
@@ -178,7 +189,7 @@ def fresh_dir(out):
 def main(bag_path, out_root):
     with rosbag.Bag(bag_path) as bag:
         for name, make in (("fuzz_bag_reader", bag_seeds), ("fuzz_livox", livox_seeds),
-                           ("fuzz_pointcloud2", pointcloud2_seeds)):
+                           ("fuzz_pointcloud2", pointcloud2_seeds), ("fuzz_tf", tf_seeds)):
             out = os.path.join(out_root, name)
             fresh_dir(out)
             make(bag, out)

@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-30}
-targets=(${FUZZ_TARGETS:-fuzz_bag_reader fuzz_pointcloud2 fuzz_livox fuzz_config fuzz_ply})
+targets=(${FUZZ_TARGETS:-fuzz_bag_reader fuzz_pointcloud2 fuzz_livox fuzz_config fuzz_ply fuzz_tf})
 scripts/install_deps.sh --fuzz
 
 root=$PWD
