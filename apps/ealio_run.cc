@@ -441,7 +441,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> notes;
   try {
     ealio::lio::RunInfo info{FLAGS_bag,
-                             FLAGS_config,
+                             FLAGS_config.empty() ? FLAGS_out + "/config_used.yaml" : FLAGS_config,
                              ealio::lio::ToString(args.config.odometry.estimator.mode),
                              FLAGS_frame,
                              args.config.odometry.estimator.window_size,

@@ -32,10 +32,11 @@ FrameTransform FromRos(const geometry_msgs::TransformStamped& m, const std::stri
   return f;
 }
 
-// tf2 frame ids are compared without a leading slash (tf1 wrote "/base_link").
-std::string Frame(const std::string& id) { return !id.empty() && id[0] == '/' ? id.substr(1) : id; }
-
 }  // namespace
+
+std::string FrameName(const std::string& id) {
+  return !id.empty() && id[0] == '/' ? id.substr(1) : id;
+}
 
 const char* TfDataTypeName() { return ros::message_traits::DataType<tf2_msgs::TFMessage>::value(); }
 const char* TfMd5Sum() { return ros::message_traits::MD5Sum<tf2_msgs::TFMessage>::value(); }
@@ -69,18 +70,19 @@ std::optional<Eigen::Isometry3d> ChainTransforms(const std::vector<FrameTransfor
   // path, independent of the order the bag listed the frames in.
   std::map<std::string, std::map<std::string, Eigen::Isometry3d>> from;
   for (const FrameTransform& f : transforms) {
-    const std::string parent = Frame(f.parent), child = Frame(f.child);
+    const std::string parent = FrameName(f.parent), child = FrameName(f.child);
     if (parent == child || from[parent].count(child)) continue;
     from[parent].emplace(child, f.T_parent_child);
     from[child].emplace(parent, f.T_parent_child.inverse());
   }
   // Breadth first from the target: T_target_frame for every frame reached.
-  std::map<std::string, Eigen::Isometry3d> reached{{Frame(target), Eigen::Isometry3d::Identity()}};
-  std::deque<std::string> queue{Frame(target)};
+  std::map<std::string, Eigen::Isometry3d> reached{
+      {FrameName(target), Eigen::Isometry3d::Identity()}};
+  std::deque<std::string> queue{FrameName(target)};
   while (!queue.empty()) {
     const std::string frame = queue.front();
     queue.pop_front();
-    if (frame == Frame(source)) return reached.at(frame);
+    if (frame == FrameName(source)) return reached.at(frame);
     for (const auto& [next, T_frame_next] : from[frame]) {
       if (reached.count(next)) continue;
       reached.emplace(next, reached.at(frame) * T_frame_next);

@@ -38,6 +38,9 @@ std::optional<Eigen::Isometry3d> ChainTransforms(const std::vector<FrameTransfor
                                                  const std::string& target,
                                                  const std::string& source);
 
+// A frame id as tf2 compares it: without the leading slash tf1 wrote ("/base_link").
+std::string FrameName(const std::string& id);
+
 // header.frame_id of a serialized message that begins with a std_msgs/Header (Imu,
 // PointCloud2, CustomMsg). Throws IoError(kCorrupt) naming `what` if it is cut short.
 std::string DecodeHeaderFrameId(const std::vector<std::uint8_t>& bytes, const std::string& what);

@@ -171,7 +171,7 @@ std::optional<Eigen::Isometry3d> ExtrinsicFromTf(const io::BagProbe& probe,
   }
   // A driver that stamps its IMU with the LiDAR's frame (livox_ros_driver does) says nothing
   // of the offset between them.
-  if (from == to) {
+  if (io::FrameName(from) == io::FrameName(to)) {
     *why = "the LiDAR and IMU messages share frame_id '" + from + "'";
     return std::nullopt;
   }

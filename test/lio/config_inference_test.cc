@@ -169,7 +169,7 @@ TEST(ConfigInference, TransformsThatDoNotJoinTheFramesWarnAndFallBack) {
 TEST(ConfigInference, ASharedFrameIdSaysNothingOfTheOffset) {
   SensorBag b = AviaBag();
   b.tf_static.clear();
-  b.imus[0].frame_id = "lidar";  // as livox_ros_driver stamps its IMU
+  b.imus[0].frame_id = "/lidar";  // as livox_ros_driver stamps its IMU (tf1 style)
   const ResolvedConfig r = Resolve(b, "shared_frame");
   EXPECT_TRUE(r.warnings.empty());
   EXPECT_TRUE(r.config.odometry.T_imu_lidar.translation().isApprox(
