@@ -1,6 +1,7 @@
 #include "lio/config_inference.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -116,8 +117,8 @@ void InferExtrinsic(const io::BagProbe& probe, const io::ProbedTopic& lidar,
     return;
   }
   if (!warning.empty()) inf->out->warnings.push_back(warning);
-  if (IsBuiltInImu(lidar, imu)) {
-    const std::string file = TemplateFile(KindOf(lidar));
+  const std::string file = TemplateFile(KindOf(lidar));
+  if (IsBuiltInImu(lidar, imu) && std::filesystem::is_regular_file(config_dir + "/" + file)) {
     Assembly shipped(DefaultEntries());
     shipped.SetFrom(config_dir + "/" + file, "");
     const std::string reason = why + "; the " + KindName(KindOf(lidar)) +
@@ -140,6 +141,13 @@ void UseShippedConfig(const io::ProbedTopic& lidar, const io::ProbedTopic& imu,
                       const std::string& dir, Assembly* file, ResolvedConfig* out) {
   const LidarKind kind = KindOf(lidar);
   const std::string base = TemplateFile(kind);
+  if (!std::filesystem::is_regular_file(dir + "/" + base)) {
+    out->base = "the reader's defaults";
+    out->warnings.push_back("the shipped configs are not in " + dir + " (no " + base +
+                            "; EALIO_CONFIG_DIR names their folder): every key not read off the "
+                            "bag keeps the reader's default, which fits no sensor in particular");
+    return;
+  }
   file->SetFrom(dir + "/" + base, "");
   out->base = "config/" + base + " (the shipped config of a " + KindName(kind) + ")";
   if (kind != LidarKind::kSpinning && !IsBuiltInImu(lidar, imu)) {

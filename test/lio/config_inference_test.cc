@@ -203,6 +203,20 @@ TEST(ConfigInference, ALivoxLidarWithAnExternalImuTakesTheExternalImusFigures) {
   EXPECT_DOUBLE_EQ(r.config.odometry.imu.acc_noise, 0.0132);  // config/velodyne.yaml's
 }
 
+TEST(ConfigInference, WithoutTheShippedConfigsTheDefaultsAreUsedAndSaid) {
+  InferenceRequest request;
+  request.config_dir = "/nonexistent";
+  request.bag = TempBag("no_shipped");
+  testing::WriteSensorBag(request.bag, AviaBag());
+  const ResolvedConfig r = ResolveConfig(request);
+  std::filesystem::remove(request.bag);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("the shipped configs are not in /nonexistent"), std::string::npos);
+  EXPECT_EQ(r.config.input.imu_topic, "/livox/imu");  // what the bag tells is still read
+  EXPECT_TRUE(
+      r.config.odometry.T_imu_lidar.translation().isApprox(Eigen::Vector3d(0.1, -0.2, 0.3)));
+}
+
 TEST(ConfigInference, AConfigThatLeavesSensorKeysOutGetsOnlyThose) {
   const std::string config = TempBag("partial") + ".yaml";
   std::ofstream(config) << "input:\n  lidar_topic: /livox/lidar\n  imu_topic: /livox/imu\n"
