@@ -209,14 +209,15 @@ void InferSensorKeys(const InferenceRequest& request, const std::set<std::string
 }
 
 std::vector<std::string> Header(const InferenceRequest& request, const ResolvedConfig& out) {
-  std::vector<std::string> h = {
-      "ealio configuration of a run on " + request.bag + ": every key the reader knows.",
-      "Passed back with --config it repeats the run exactly.",
-      out.inferred.empty()
-          ? "Its keys come from " + out.base + "."
-          : "Keys marked 'inferred' were read from the bag; the others come from " + out.base +
-                "."};
-  if (!request.overrides.empty()) h.push_back("Keys marked 'command line' were set by flags.");
+  std::vector<std::string> h = {"ealio configuration of a run on " + request.bag + ",",
+                                "every key the reader knows; passed back with --config it "
+                                "repeats the run exactly."};
+  if (!out.inferred.empty()) h.push_back("Keys marked 'inferred' were read from the bag.");
+  if (!request.overrides.empty() || !request.lidar_topic.empty() || !request.imu_topic.empty()) {
+    h.push_back("Keys marked 'command line' were set by flags.");
+  }
+  h.push_back((out.inferred.empty() ? "Its keys come from " : "The others come from ") + out.base +
+              ".");
   return h;
 }
 
