@@ -186,3 +186,7 @@ lidar_only:                      # input.imu_topic: none (or ealio_run --clouds 
   angular_acceleration_sigma: 2.0  # rad/s^2, the same for the rotation
   max_rounds: 10                 # association + solve rounds per scan at most
   coarse_scale: 4.0              # first registered against a map this many times coarser; 1 = off
+imu_trust:                       # along the LiDAR's weak directions, a lower accelerometer noise
+  weak_acc_noise_scale: 1.0      # times imu.acc_noise along them; 1 = off (measured, not kept)
+  max_condition: 30.0            # a direction of H_tt below lambda_max / this is weak
+  release_condition: 10.0        # it stays weak until above lambda_max / this

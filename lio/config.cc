@@ -237,9 +237,8 @@ void ReadGuard(YamlReader& r, GuardParams* g) {
 // Keys without a safe default: an identity extrinsic or a missing topic would run without
 // a word and give a wrong trajectory.
 void RequireKeys(const YamlReader& r, bool lidar_only) {
-  for (const char* key : {"input.lidar_topic", "input.imu_topic", "input.imu_acc_unit",
-                          "extrinsics.imu_lidar.translation", "extrinsics.imu_lidar.rotation"}) {
-    if (lidar_only && std::string(key) == "input.imu_acc_unit") continue;
+  for (const std::string& key : SensorKeys()) {
+    if (lidar_only && key == "input.imu_acc_unit") continue;
     if (!r.Has(key)) throw ConfigError(r.name() + ": missing required key '" + key + "'");
   }
 }
@@ -441,7 +440,7 @@ void CheckRanges(const std::string& file, const Config& c) {
   CheckAdaptationRanges(k, c.odometry);
 }
 
-Config FromReader(YamlReader& r) {
+Config FromReader(YamlReader& r, bool require_sensor_keys) {
   Config c;
   r.Read("name", &c.name);
   r.Read("threads", &c.odometry.threads);
@@ -459,7 +458,7 @@ Config FromReader(YamlReader& r) {
   ReadGuard(r, &c.odometry.guard);
   r.CheckAllKeysUsed();
   // After the unknown keys: a misspelt key is named as such, not as the required one missed.
-  RequireKeys(r, c.odometry.lidar_only.enabled);
+  if (require_sensor_keys) RequireKeys(r, c.odometry.lidar_only.enabled);
   CheckRanges(r.name(), c);
   ApplyMode(c.odometry.estimator.mode, &c.odometry);
   return c;
@@ -474,14 +473,21 @@ Mode ParseMode(const std::string& name) {
   throw ConfigError("unknown mode '" + name + "', expected baseline, angle or full");
 }
 
-Config LoadConfig(const std::string& path) {
-  YamlReader r(path);
-  return FromReader(r);
+const std::vector<std::string>& SensorKeys() {
+  static const std::vector<std::string> keys = {
+      "input.lidar_topic", "input.imu_topic", "input.imu_acc_unit",
+      "extrinsics.imu_lidar.translation", "extrinsics.imu_lidar.rotation"};
+  return keys;
 }
 
-Config ParseConfig(const std::string& text, const std::string& name) {
+Config LoadConfig(const std::string& path, bool require_sensor_keys) {
+  YamlReader r(path);
+  return FromReader(r, require_sensor_keys);
+}
+
+Config ParseConfig(const std::string& text, const std::string& name, bool require_sensor_keys) {
   YamlReader r(text, name);
-  return FromReader(r);
+  return FromReader(r, require_sensor_keys);
 }
 
 }  // namespace ealio::lio
