@@ -26,7 +26,9 @@
 
 DEFINE_string(est, "", "estimated trajectory file (TUM or KITTI, see --format)");
 DEFINE_string(ref, "", "reference trajectory file (TUM or KITTI)");
-DEFINE_string(ref_bag, "", "ROS1 bag holding the reference as geometry_msgs/PoseStamped");
+DEFINE_string(ref_bag, "",
+              "bag (ROS1 .bag, rosbag2 folder, .db3 or .mcap) holding the reference as "
+              "geometry_msgs/PoseStamped");
 DEFINE_string(ref_topic, "/gt_poses", "topic of the reference poses in --ref_bag");
 DEFINE_string(format, "tum", "format of --est and --ref: tum or kitti (KITTI: time = index)");
 DEFINE_string(align, "se3", "alignment: se3 (evo -a), sim3 (evo -as), origin, none");

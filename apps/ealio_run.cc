@@ -41,7 +41,7 @@
 #include "lio/odometry.h"
 #include "lio/run_writer.h"
 
-DEFINE_string(bag, "", "input ROS1 bag");
+DEFINE_string(bag, "", "input bag: ROS1 .bag, rosbag2 folder, .db3 or .mcap");
 DEFINE_string(config, "", "YAML configuration (config/*.yaml)");
 DEFINE_string(out, "", "output run folder");
 DEFINE_string(mode, "", "baseline, angle or full (default: the config's estimator.mode)");

@@ -2,6 +2,7 @@
 // ground_truth.tum, meta.yaml).
 //   ealio_sim --scene garden --sensor avia --duration 120 --seed 1 --out runs/garden
 //   ealio_sim --suite default --sequence long_tunnel --out runs/long_tunnel
+//   ealio_sim --scene demo --duration 10 --format ros2-mcap --out runs/demo_mcap
 #include <unistd.h>
 
 #include <cstdio>
@@ -28,6 +29,9 @@ DEFINE_string(sequence, "", "sequence of --suite to generate");
 DEFINE_bool(list, false, "list the sequences of --suite and exit");
 DEFINE_string(config_dir, "", "directory with scenes/ and suites/ (default: the installed one)");
 DEFINE_string(out, "", "output directory (created)");
+DEFINE_string(format, "ros1",
+              "bag format: ros1 (sequence.bag, lz4 chunks) | ros2-sqlite (rosbag2 folder "
+              "sequence/ with metadata.yaml and a .db3) | ros2-mcap (sequence.mcap, zstd chunks)");
 
 namespace {
 
@@ -70,11 +74,16 @@ int Run() {
   }
   spec.noise = FLAGS_noise;
   if (FLAGS_out.empty()) throw std::invalid_argument("give --out DIR");
+  ealio::io::BagFormat format = ealio::io::BagFormat::kRos1;
+  if (!ealio::io::ParseBagFormat(FLAGS_format, &format)) {
+    throw std::invalid_argument("--format must be ros1, ros2-sqlite or ros2-mcap, not '" +
+                                FLAGS_format + "'");
+  }
   std::fprintf(stderr, "ealio_sim: %s (scene %s, %s, %.0f s, seed %llu) -> %s\n", spec.name.c_str(),
                spec.scene.c_str(), spec.sensor.c_str(), spec.duration,
                static_cast<unsigned long long>(spec.seed), FLAGS_out.c_str());
   const ealio::sim::SequenceOutput out =
-      ealio::sim::GenerateSequence(spec, FLAGS_out, config_dir, Progress);
+      ealio::sim::GenerateSequence(spec, FLAGS_out, config_dir, Progress, format);
   std::fprintf(
       stderr, "wrote %s (%llu scans, %llu points, %llu IMU samples), %s, %s\n", out.bag.c_str(),
       static_cast<unsigned long long>(out.scans), static_cast<unsigned long long>(out.points),

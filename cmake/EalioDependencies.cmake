@@ -43,3 +43,13 @@ if(NOT TARGET ealio_deps::rosbag)
     INTERFACE_INCLUDE_DIRECTORIES "${_ealio_ros_incs}"
     INTERFACE_LINK_LIBRARIES "${_ealio_ros_libs}")
 endif()
+
+# rosbag2 storage: SQLite (.db3), and MCAP's chunk compressions (zstd, lz4 frames) and CRC-32
+# (zlib), from Debian's -dev packages.
+if(NOT TARGET ealio_deps::ros2_storage)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(EALIO_ROS2_STORAGE REQUIRED IMPORTED_TARGET sqlite3 libzstd liblz4 zlib)
+  add_library(ealio_deps::ros2_storage INTERFACE IMPORTED)
+  set_target_properties(ealio_deps::ros2_storage PROPERTIES
+    INTERFACE_LINK_LIBRARIES PkgConfig::EALIO_ROS2_STORAGE)
+endif()

@@ -35,6 +35,11 @@ struct BagConnection {
   std::string type;
   std::string md5sum;
   std::string definition;
+  // A rosbag2 topic: its type as the bag names it ("sensor_msgs/msg/Imu") and serialization
+  // ("cdr"); `type` and `md5sum` are then those of the ROS1 message it is converted to.
+  // Empty for a ROS1 bag.
+  std::string stored_type;
+  std::string serialization;
 };
 
 struct RawBagMessage {

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <map>
 
+#include <filesystem>
+
 #include "io/bag_source.h"
+#include "io/io_error.h"
 #include "io/message_decode.h"
+#include "io/ros2_source.h"
 
 namespace ealio::io {
 namespace {
@@ -63,6 +67,18 @@ std::string AutoPointTime(const std::string& field) {
   return field;
 }
 
+std::uint64_t SizeOnDisk(const std::string& path) {
+  std::vector<std::string> files = Ros2StorageFiles(path);
+  if (files.empty()) files.push_back(path);
+  std::uint64_t size = 0;
+  std::error_code ec;
+  for (const std::string& f : files) {
+    const auto n = std::filesystem::file_size(f, ec);
+    if (!ec) size += n;
+  }
+  return size;
+}
+
 }  // namespace
 
 BagInfo ReadBagInfo(const std::string& path) {
@@ -70,6 +86,7 @@ BagInfo ReadBagInfo(const std::string& path) {
   info.path = path;
   auto source = OpenBagSource(path, {}, SourceWindow{});
   info.indexed = source->indexed();
+  info.format = source->format();
   std::map<std::string, TopicInfo> topics;
   SourceMessage msg;
   while (source->Next(&msg)) {
@@ -77,7 +94,9 @@ BagInfo ReadBagInfo(const std::string& path) {
     TopicInfo& ti = topics[msg.connection->topic];
     if (ti.count == 0) {
       ti.topic = msg.connection->topic;
-      ti.type = msg.connection->type;
+      ti.type =
+          msg.connection->stored_type.empty() ? msg.connection->type : msg.connection->stored_type;
+      ti.serialization = msg.connection->serialization;
       ti.first = t;
     }
     ++ti.count;
@@ -87,10 +106,14 @@ BagInfo ReadBagInfo(const std::string& path) {
     ++info.messages;
     const std::string what = "bag '" + path + "' topic " + ti.topic;
     std::uint64_t dropped = 0;
-    if (ti.type == DataTypeName(MessageType::kLivoxCustom)) {
+    const std::string& type = msg.connection->type;
+    const bool lidar = type == DataTypeName(MessageType::kLivoxCustom) ||
+                       type == DataTypeName(MessageType::kPointCloud2);
+    if (lidar && !msg.error.empty()) throw IoError(IoErrorCode::kCorrupt, what + ": " + msg.error);
+    if (type == DataTypeName(MessageType::kLivoxCustom)) {
       ti.lidar = true;
       AddScan(DecodeLivoxCloud(DecodeLivox(msg.data, what), what, &dropped), true, &ti);
-    } else if (ti.type == DataTypeName(MessageType::kPointCloud2)) {
+    } else if (type == DataTypeName(MessageType::kPointCloud2)) {
       ti.lidar = true;
       CloudDecodeStats stats;
       const RawCloud cloud = DecodePointCloud2(msg.data, what);
@@ -106,8 +129,7 @@ BagInfo ReadBagInfo(const std::string& path) {
     if (ti.lidar) ti.points_mean /= static_cast<double>(ti.count);
     info.topics.push_back(ti);
   }
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  info.size_bytes = static_cast<std::uint64_t>(in.tellg());
+  info.size_bytes = SizeOnDisk(path);
   return info;
 }
 

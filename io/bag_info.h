@@ -1,5 +1,5 @@
-// A summary of a bag like `rosbag info`, plus LiDAR statistics (points per scan, span of the
-// per-point times), read in one streaming pass.
+// A summary of a bag like `rosbag info` (or `ros2 bag info` for a rosbag2), plus LiDAR
+// statistics (points per scan, span of the per-point times), read in one streaming pass.
 #pragma once
 
 #include <cstdint>
@@ -10,7 +10,8 @@ namespace ealio::io {
 
 struct TopicInfo {
   std::string topic;
-  std::string type;
+  std::string type;           // as the bag names it: sensor_msgs/Imu, sensor_msgs/msg/Imu
+  std::string serialization;  // rosbag2: "cdr"; empty for ROS1
   std::uint64_t count = 0;
   double first = 0.0;  // record times, seconds
   double last = 0.0;
@@ -31,7 +32,8 @@ struct TopicInfo {
 
 struct BagInfo {
   std::string path;
-  std::uint64_t size_bytes = 0;
+  std::string format;            // "ROS1 bag 2.0", "rosbag2 sqlite3", "rosbag2 mcap"
+  std::uint64_t size_bytes = 0;  // of all of a rosbag2's storage files
   bool indexed = true;
   double begin = 0.0;
   double end = 0.0;

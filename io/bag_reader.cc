@@ -119,6 +119,7 @@ struct BagReader::Impl {
   }
 
   void Decode(SourceMessage& raw, const std::string& what, BagMessage* msg) {
+    if (!raw.error.empty()) throw IoError(IoErrorCode::kCorrupt, what + ": " + raw.error);
     const std::string& topic = raw.connection->topic;
     switch (expected.at(topic)) {
       case MessageType::kImu:

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "io/io_error.h"
+#include "io/ros2_source.h"
 
 namespace ealio::io {
 namespace {
@@ -22,9 +23,8 @@ class IndexedSource : public BagSource {
   IndexedSource(const std::string& path, const std::vector<std::string>& topics,
                 const SourceWindow& window)
       : reader_(path) {
-    const std::uint64_t start = std::max<std::uint64_t>(reader_.begin_ns() + ToNs(window.start), 1);
-    const std::uint64_t end = window.duration > 0 ? start + ToNs(window.duration)
-                                                  : std::numeric_limits<std::uint64_t>::max();
+    std::uint64_t start = 0, end = 0;
+    WindowRange(window, reader_.begin_ns(), &start, &end);
     reader_.Select([&](const BagConnection& c) { return Selected(topics, c.topic); }, start, end);
   }
 
@@ -90,9 +90,17 @@ class ScanningSource : public BagSource {
 
 }  // namespace
 
+void WindowRange(const SourceWindow& window, std::uint64_t begin_ns, std::uint64_t* start_ns,
+                 std::uint64_t* end_ns) {
+  *start_ns = std::max<std::uint64_t>(begin_ns + ToNs(window.start), 1);
+  *end_ns = window.duration > 0 ? *start_ns + ToNs(window.duration)
+                                : std::numeric_limits<std::uint64_t>::max();
+}
+
 std::unique_ptr<BagSource> OpenBagSource(const std::string& path,
                                          const std::vector<std::string>& topics,
                                          const SourceWindow& window) {
+  if (std::unique_ptr<BagSource> ros2 = OpenRos2Source(path, topics, window)) return ros2;
   CheckBagMagic(path);
   try {
     return std::make_unique<IndexedSource>(path, topics, window);

@@ -11,16 +11,23 @@
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include "io/cdr.h"
 #include "io/io_error.h"
+#include "io/message_decode.h"
+#include "io/ros2_storage.h"
 
 namespace ealio::io {
 
 struct BagWriter::Impl {
   std::string path;
   rosbag::Bag bag;
+  std::unique_ptr<Ros2StorageWriter> ros2;  // a rosbag2 instead of `bag`
+  std::map<std::string, std::uint32_t> ros2_topics;
   bool open = false;
   std::map<std::string, std::uint32_t> seq;  // per-topic header.seq
   std::optional<double> next_record_time;    // RecordNextAt
+
+  void OpenRos1(BagCompression compression, std::uint32_t chunk_bytes);
 
   ros::Time Stamp(double t) const {
     if (!(t > 0.0 && t < 4.0e9)) {
@@ -46,11 +53,32 @@ struct BagWriter::Impl {
     const ros::Time stamp = Stamp(next_record_time.value_or(t));
     next_record_time.reset();
     try {
+      if (ros2) return WriteRos2(topic, stamp, msg);
       bag.write(topic, stamp, msg);
     } catch (const std::exception& e) {
       throw IoError(IoErrorCode::kWriteFailed,
                     "bag '" + path + "': writing " + topic + " failed: " + e.what());
     }
+  }
+
+  // The ROS1 serialization of `msg`, converted to CDR under the topic's ROS2 type.
+  template <typename M>
+  void WriteRos2(const std::string& topic, const ros::Time& stamp, const M& msg) {
+    MessageType type = MessageType::kImu;
+    for (MessageType t : {MessageType::kImu, MessageType::kPointCloud2, MessageType::kLivoxCustom,
+                          MessageType::kPoseStamped, MessageType::kOdometry}) {
+      if (std::string(DataTypeName(t)) == ros::message_traits::DataType<M>::value()) type = t;
+    }
+    std::vector<std::uint8_t> ros1(ros::serialization::serializationLength(msg));
+    ros::serialization::OStream s(ros1.data(), static_cast<std::uint32_t>(ros1.size()));
+    ros::serialization::serialize(s, msg);
+    auto it = ros2_topics.find(topic);
+    if (it == ros2_topics.end()) {
+      const auto id = static_cast<std::uint32_t>(ros2_topics.size() + 1);
+      ros2->AddTopic(Ros2Topic{id, topic, Ros2TypeName(type), "cdr"}, Ros2MessageDefinition(type));
+      it = ros2_topics.emplace(topic, id).first;
+    }
+    ros2->Write(it->second, stamp.toNSec(), Ros1ToCdr(type, ros1.data(), ros1.size()));
   }
 };
 
@@ -63,6 +91,7 @@ rosbag::compression::CompressionType ToRos(BagCompression c) {
     case BagCompression::kLz4:
       return rosbag::compression::LZ4;
     case BagCompression::kNone:
+    case BagCompression::kZstd:
       break;
   }
   return rosbag::compression::Uncompressed;
@@ -137,18 +166,61 @@ geometry_msgs::Vector3 ToVector3(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-BagWriter::BagWriter(const std::string& path, BagCompression compression, std::uint32_t chunk_bytes)
+bool ParseBagFormat(const std::string& name, BagFormat* format) {
+  const std::map<std::string, BagFormat> names = {{"ros1", BagFormat::kRos1},
+                                                  {"ros2-sqlite", BagFormat::kRos2Sqlite},
+                                                  {"ros2-mcap", BagFormat::kRos2Mcap}};
+  const auto it = names.find(name);
+  if (it == names.end()) return false;
+  *format = it->second;
+  return true;
+}
+
+BagCompression DefaultCompression(BagFormat format) {
+  switch (format) {
+    case BagFormat::kRos2Sqlite:
+      return BagCompression::kNone;
+    case BagFormat::kRos2Mcap:
+      return BagCompression::kZstd;
+    case BagFormat::kRos1:
+      break;
+  }
+  return BagCompression::kLz4;
+}
+
+BagWriter::BagWriter(const std::string& path, BagFormat format, BagCompression compression,
+                     std::uint32_t chunk_bytes)
     : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
+  if (format == BagFormat::kRos1) {
+    impl_->OpenRos1(compression, chunk_bytes);
+  } else if (format == BagFormat::kRos2Sqlite) {
+    if (compression != BagCompression::kNone) {
+      throw IoError(IoErrorCode::kWriteFailed,
+                    "rosbag2 '" + path + "': the sqlite3 storage is written uncompressed");
+    }
+    impl_->ros2 = CreateSqliteBag(path);
+  } else {
+    impl_->ros2 = CreateMcapFile(path, compression, chunk_bytes);
+  }
+  impl_->open = true;
+}
+
+BagWriter::BagWriter(const std::string& path, BagCompression compression, std::uint32_t chunk_bytes)
+    : BagWriter(path, BagFormat::kRos1, compression, chunk_bytes) {}
+
+void BagWriter::Impl::OpenRos1(BagCompression compression, std::uint32_t chunk_bytes) {
+  if (compression == BagCompression::kZstd) {
+    throw IoError(IoErrorCode::kWriteFailed, "bag '" + path + "': ROS1 bags have no zstd chunks");
+  }
   try {
-    impl_->bag.open(path, rosbag::bagmode::Write);
-    impl_->bag.setCompression(ToRos(compression));
-    if (chunk_bytes > 0) impl_->bag.setChunkThreshold(chunk_bytes);
+    bag.open(path, rosbag::bagmode::Write);
+    bag.setCompression(ToRos(compression));
+    if (chunk_bytes > 0) bag.setChunkThreshold(chunk_bytes);
   } catch (const std::exception& e) {
     throw IoError(IoErrorCode::kWriteFailed,
                   "cannot create bag '" + path + "': " + std::string(e.what()));
   }
-  impl_->open = true;
 }
 
 BagWriter::~BagWriter() {
@@ -162,6 +234,10 @@ BagWriter::~BagWriter() {
 void BagWriter::Close() {
   if (!impl_->open) return;
   impl_->open = false;
+  if (impl_->ros2) {
+    impl_->ros2->Close();
+    return;
+  }
   try {
     impl_->bag.close();
   } catch (const std::exception& e) {

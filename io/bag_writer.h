@@ -1,6 +1,8 @@
 // Writes ROS1 bags (format 2.0) of the message types ealio reads, with correct md5sums and
 // message definitions so that other ROS tools read them. No ROS runtime: Debian's
-// rosbag_storage does the file format.
+// rosbag_storage does the file format. The same messages can go to a rosbag2 instead: a
+// folder with metadata.yaml and an SQLite .db3, or one .mcap file, the messages in CDR
+// under their ROS2 types (livox_ros_driver2/msg/CustomMsg for the Livox scans).
 #pragma once
 
 #include <cstdint>
@@ -13,7 +15,16 @@
 
 namespace ealio::io {
 
-enum class BagCompression { kNone, kBz2, kLz4 };
+enum class BagFormat { kRos1, kRos2Sqlite, kRos2Mcap };
+
+// ROS1 bags: none, bz2, lz4 chunks. MCAP: none, lz4 (frames), zstd. SQLite: none.
+enum class BagCompression { kNone, kBz2, kLz4, kZstd };
+
+// "ros1", "ros2-sqlite", "ros2-mcap" to a format; false for another name.
+bool ParseBagFormat(const std::string& name, BagFormat* format);
+// What each format is written with unless asked otherwise: lz4 (ROS1), none (SQLite), zstd
+// (MCAP).
+BagCompression DefaultCompression(BagFormat format);
 
 // Bag record times: a scan is recorded at scan.time_end (when a driver would publish it, so
 // a reader in record order has the IMU samples up to the scan's end before the scan), every
@@ -28,6 +39,11 @@ class BagWriter {
   // chunk before it.
   explicit BagWriter(const std::string& path, BagCompression compression = BagCompression::kLz4,
                      std::uint32_t chunk_bytes = 0);
+  // A bag of `format`: for kRos2Sqlite `path` is the bag folder (created), for kRos2Mcap the
+  // .mcap file. A compression the format has not throws IoError(kWriteFailed); chunk_bytes
+  // is the MCAP chunk size there (0: 768 kB).
+  BagWriter(const std::string& path, BagFormat format, BagCompression compression,
+            std::uint32_t chunk_bytes = 0);
   ~BagWriter();  // closes the bag
   BagWriter(const BagWriter&) = delete;
   BagWriter& operator=(const BagWriter&) = delete;

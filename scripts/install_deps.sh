@@ -9,6 +9,7 @@ PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libceres-dev libsuitesparse-dev libgoogle-glog-dev libgflags-dev
   libpcl-dev libyaml-cpp-dev libtbb-dev libboost-filesystem-dev libbz2-dev
+  libsqlite3-dev libzstd-dev liblz4-dev zlib1g-dev
   librosbag-storage-dev libroslz4-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-rosbag python3-matplotlib python3-numpy python3-yaml

@@ -14,6 +14,7 @@
 
 #include <Eigen/Geometry>
 
+#include "io/bag_writer.h"
 #include "sim/imu_model.h"
 #include "sim/lidar_model.h"
 
@@ -59,17 +60,19 @@ struct Rig {
 Rig MakeRig(const std::string& sensor);
 
 struct SequenceOutput {
-  std::string bag;           // DIR/sequence.bag
+  std::string bag;           // DIR/sequence.bag (rosbag2: DIR/sequence/ or DIR/sequence.mcap)
   std::string ground_truth;  // DIR/ground_truth.tum, body (IMU) frame
   std::string meta;          // DIR/meta.yaml
   std::uint64_t scans = 0, points = 0, imu_samples = 0;
 };
 
 // Generates the sequence into `out_dir` (created if missing). `progress(fraction)` is called
-// now and then. `config_dir` locates the scene by name. Throws SimError (bad spec or scene)
-// or io::IoError (cannot write).
+// now and then. `config_dir` locates the scene by name. The bag is written in `format`
+// with that format's default compression; every format holds the same messages. Throws
+// SimError (bad spec or scene) or io::IoError (cannot write).
 SequenceOutput GenerateSequence(const SequenceSpec& spec, const std::string& out_dir,
                                 const std::string& config_dir,
-                                const std::function<void(double)>& progress = nullptr);
+                                const std::function<void(double)>& progress = nullptr,
+                                io::BagFormat format = io::BagFormat::kRos1);
 
 }  // namespace ealio::sim

@@ -126,7 +126,7 @@ StampedPose ToStamped(const Eigen::Isometry3d& T, double time) {
 
 SequenceOutput GenerateSequence(const SequenceSpec& spec_in, const std::string& out_dir,
                                 const std::string& config_dir,
-                                const std::function<void(double)>& progress) {
+                                const std::function<void(double)>& progress, io::BagFormat format) {
   SequenceSpec spec = spec_in;
   if (!(spec.duration > 0.0)) throw SimError("sequence " + spec.name + ": duration must be > 0");
   const SceneSpec scene = LoadSceneFile(ResolveSceneFile(spec.scene, config_dir));
@@ -161,10 +161,13 @@ SequenceOutput GenerateSequence(const SequenceSpec& spec_in, const std::string& 
   namespace fs = std::filesystem;
   fs::create_directories(out_dir);
   SequenceOutput out;
-  out.bag = (fs::path(out_dir) / "sequence.bag").string();
+  const char* bag_name = format == io::BagFormat::kRos2Sqlite ? "sequence"
+                         : format == io::BagFormat::kRos2Mcap ? "sequence.mcap"
+                                                              : "sequence.bag";
+  out.bag = (fs::path(out_dir) / bag_name).string();
   out.ground_truth = (fs::path(out_dir) / "ground_truth.tum").string();
   out.meta = (fs::path(out_dir) / "meta.yaml").string();
-  io::BagWriter bag(out.bag, io::BagCompression::kLz4);
+  io::BagWriter bag(out.bag, format, io::DefaultCompression(format));
   io::TumWriter tum(out.ground_truth);
 
   // Merge the streams in time order: each stream's next event time; a LiDAR frame is
