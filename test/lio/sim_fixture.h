@@ -25,18 +25,21 @@ struct SimSequence {
 // A simulated sequence generated once into <build>/test_data/<dir_name> and shared by the
 // test processes: each generates into its own folder and renames it into place, so parallel
 // processes never see half a sequence.
-inline SimSequence CachedSequence(const sim::SequenceSpec& spec, const std::string& dir_name) {
+inline SimSequence CachedSequence(const sim::SequenceSpec& spec, const std::string& dir_name,
+                                  io::BagFormat format = io::BagFormat::kRos1) {
   namespace fs = std::filesystem;
   SimSequence s;
   s.dir = std::string(EALIO_BINARY_DIR) + "/test_data/" + dir_name;
   if (!fs::exists(s.dir + "/meta.yaml")) {
     const std::string tmp = s.dir + ".tmp" + std::to_string(::getpid());
-    sim::GenerateSequence(spec, tmp, std::string(EALIO_SOURCE_DIR) + "/config");
+    sim::GenerateSequence(spec, tmp, std::string(EALIO_SOURCE_DIR) + "/config", nullptr, format);
     std::error_code ec;
     fs::rename(tmp, s.dir, ec);  // fails harmlessly if another process got there first
     fs::remove_all(tmp, ec);
   }
-  s.output.bag = s.dir + "/sequence.bag";
+  s.output.bag = s.dir + (format == io::BagFormat::kRos2Sqlite ? "/sequence"
+                          : format == io::BagFormat::kRos2Mcap ? "/sequence.mcap"
+                                                               : "/sequence.bag");
   s.output.ground_truth = s.dir + "/ground_truth.tum";
   s.ground_truth = io::ReadTum(s.output.ground_truth);
   return s;
