@@ -15,6 +15,8 @@ set(EALIO_FUZZ_LIBS_fuzz_livox ealio::io)
 set(EALIO_FUZZ_SRCS_fuzz_config ${_config_srcs})
 set(EALIO_FUZZ_LIBS_fuzz_config ${_config_libs})
 set(EALIO_FUZZ_LIBS_fuzz_ply ealio::io)
+set(EALIO_FUZZ_LIBS_fuzz_ros2_bag ealio::io)
+set(EALIO_FUZZ_LIBS_fuzz_cdr ealio::io)
 
 file(GLOB _fuzzers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cc")
 foreach(_src IN LISTS _fuzzers)

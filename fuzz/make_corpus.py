@@ -12,6 +12,9 @@ spends its time mutating structure, not copying point arrays:
   fuzz_pointcloud2  serialized sensor_msgs/PointCloud2 in the layouts of the common drivers
                     (Velodyne, Ouster, Hesai, Livox), organized, big-endian, with NaN points
   fuzz_config       config/*.yaml
+  fuzz_ros2_bag     the messages of the short bags as rosbag2 files: an SQLite .db3, an MCAP
+                    with one uncompressed chunk and a summary, and each cut short
+  fuzz_cdr          one CDR message of each type read, after a byte naming the type
 Files named regression_* are inputs that once crashed, hung or misled a target (see
 test/io/fuzz_regression_test.cc and test/lio/config_fuzz_regression_test.cc); they are kept.
 """
@@ -19,8 +22,10 @@ import glob
 import math
 import os
 import shutil
+import sqlite3
 import struct
 import sys
+import zlib
 
 import rosbag
 
@@ -167,6 +172,144 @@ def bag_seeds(bag, out):
               imu_as=("geometry_msgs/PoseStamped", "d3812c3cbc69362b77dc0b19b345f8f5"))
 
 
+# ---- rosbag2: CDR (XCDR1, little-endian) and the two storages ----------------------------
+
+# Type byte of a fuzz_cdr input, ROS2 type, and the ROS1 topic it is taken from.
+CDR_TYPES = [(0, "sensor_msgs/msg/Imu", "/livox/imu"),
+             (2, "livox_ros_driver2/msg/CustomMsg", "/livox/lidar"),
+             (3, "geometry_msgs/msg/PoseStamped", "/gt_poses")]
+
+
+class Cdr:
+    """A CDR message: 4-byte encapsulation header, primitives aligned to their size."""
+
+    def __init__(self):
+        self.b = bytearray(b"\x00\x01\x00\x00")
+
+    def put(self, fmt, *values):
+        size = struct.calcsize("<" + fmt[0])
+        while (len(self.b) - 4) % size:
+            self.b.append(0)
+        self.b += struct.pack("<" + fmt, *values)
+
+    def string(self, s):
+        self.put("I", len(s) + 1)
+        self.b += s + b"\0"
+
+
+def to_cdr(topic, b):
+    """The ROS1 serialization `b` of an Imu, CustomMsg or PoseStamped as CDR."""
+    c = Cdr()
+    sec, nsec = struct.unpack_from("<II", b, 4)
+    frame, pos = read_string(b, 12)
+    c.put("i", sec)
+    c.put("I", nsec)
+    c.string(frame)
+    if topic == "/livox/lidar":
+        timebase, point_num, lidar_id, n = struct.unpack_from("<QIB3xI", b, pos)
+        c.put("Q", timebase)
+        c.put("I", point_num)
+        c.put("BBBB", lidar_id, 0, 0, 0)
+        c.put("I", n)
+        for i in range(n):
+            c.put("Ifff", *struct.unpack_from("<Ifff", b, pos + 20 + 19 * i))
+            c.b += b[pos + 20 + 19 * i + 16:pos + 20 + 19 * i + 19]
+    else:
+        count = 37 if topic == "/livox/imu" else 7
+        for v in struct.unpack_from("<%dd" % count, b, pos):
+            c.put("d", v)
+    return bytes(c.b)
+
+
+def small_ros2_messages(bag):
+    """(topic, ROS2 type, time ns, CDR) of the messages small_bag keeps."""
+    counts = {"/livox/imu": 24, "/livox/lidar": 2, "/gt_poses": 3}
+    types = {topic: name for _, name, topic in CDR_TYPES}
+    out = []
+    for topic, msg, t in bag.read_messages(topics=list(counts), raw=True):
+        if counts[topic] == 0:
+            continue
+        counts[topic] -= 1
+        data = msg[1] if topic != "/livox/lidar" else cut_livox(msg[1], POINTS)
+        out.append((topic, types[topic], t.to_nsec(), to_cdr(topic, data)))
+        if not any(counts.values()):
+            break
+    return out
+
+
+def write_db3(path, messages):
+    if os.path.exists(path):
+        os.remove(path)
+    db = sqlite3.connect(path)
+    db.execute("CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL,"
+               " serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL)")
+    db.execute("CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL,"
+               " timestamp INTEGER NOT NULL, data BLOB NOT NULL)")
+    db.execute("CREATE INDEX timestamp_idx ON messages (timestamp ASC)")
+    ids = {}
+    for topic, name, t, data in messages:
+        if topic not in ids:
+            ids[topic] = len(ids) + 1
+            db.execute("INSERT INTO topics VALUES (?, ?, ?, 'cdr', '')", (ids[topic], topic, name))
+        db.execute("INSERT INTO messages (topic_id, timestamp, data) VALUES (?, ?, ?)",
+                   (ids[topic], t, data))
+    db.commit()
+    db.close()
+
+
+def mcap_record(op, content):
+    return struct.pack("<BQ", op, len(content)) + content
+
+
+def mcap_string(s):
+    return struct.pack("<I", len(s)) + s
+
+
+def write_mcap(path, messages):
+    """magic, Header, Schemas, Channels, one uncompressed Chunk, DataEnd, a summary (Schemas,
+    Channels, Statistics), Footer, magic."""
+    magic = b"\x89MCAP0\r\n"
+    ids, definitions, chunk = {}, b"", b""
+    for topic, name, t, data in messages:
+        if topic not in ids:
+            ids[topic] = len(ids) + 1
+            definitions += mcap_record(0x03, struct.pack("<H", ids[topic]) + mcap_string(
+                name.encode()) + mcap_string(b"ros2msg") + mcap_string(b""))
+            definitions += mcap_record(0x04, struct.pack("<HH", ids[topic], ids[topic]) +
+                                       mcap_string(topic.encode()) + mcap_string(b"cdr") +
+                                       struct.pack("<I", 0))
+        chunk += mcap_record(0x05, struct.pack("<HIQQ", ids[topic], 0, t, t) + data)
+    times = [m[2] for m in messages]
+    body = mcap_record(0x01, mcap_string(b"ros2") + mcap_string(b"make_corpus")) + definitions
+    body += mcap_record(0x06, struct.pack("<QQQI", min(times), max(times), len(chunk),
+                                          zlib.crc32(chunk)) + mcap_string(b"") +
+                        struct.pack("<Q", len(chunk)) + chunk)
+    body += mcap_record(0x0F, struct.pack("<I", 0))
+    summary_start = len(magic) + len(body)
+    stats = struct.pack("<QHIIIIQQ", len(messages), len(ids), len(ids), 0, 0, 1, min(times),
+                        max(times)) + struct.pack("<I", 0)
+    body += definitions + mcap_record(0x0B, stats)
+    body += mcap_record(0x02, struct.pack("<QQI", summary_start, 0, 0))
+    write(path, magic + body + magic)
+
+
+def ros2_seeds(bag, out):
+    messages = small_ros2_messages(bag)
+    write_db3(out + "/small.db3", messages)
+    write_mcap(out + "/small.mcap", messages)
+    for name in ("small.db3", "small.mcap"):
+        with open(out + "/" + name, "rb") as f:
+            data = f.read()
+        write(out + "/cut_" + name, data[:len(data) * 2 // 3])
+
+
+def cdr_seeds(bag, out):
+    messages = small_ros2_messages(bag)
+    for type_byte, name, topic in CDR_TYPES:
+        data = next(m[3] for m in messages if m[0] == topic)
+        write(out + "/" + name.split("/")[-1], bytes([type_byte]) + data)
+
+
 def fresh_dir(out):
     """`out`, emptied of everything but the regression inputs."""
     os.makedirs(out, exist_ok=True)
@@ -178,7 +321,8 @@ def fresh_dir(out):
 def main(bag_path, out_root):
     with rosbag.Bag(bag_path) as bag:
         for name, make in (("fuzz_bag_reader", bag_seeds), ("fuzz_livox", livox_seeds),
-                           ("fuzz_pointcloud2", pointcloud2_seeds)):
+                           ("fuzz_pointcloud2", pointcloud2_seeds), ("fuzz_ros2_bag", ros2_seeds),
+                           ("fuzz_cdr", cdr_seeds)):
             out = os.path.join(out_root, name)
             fresh_dir(out)
             make(bag, out)

@@ -344,7 +344,9 @@ class McapReader : public Ros2StorageReader {
     const std::string compression = f.String();
     const auto n = f.Get<std::uint64_t>();
     const std::uint8_t* records = f.Take(n);
-    if (begun_ && (last < start_ns_ || first > end_ns_)) return;  // outside the window
+    // Outside the window: not decompressed, when the summary gave every channel (a chunk may
+    // hold the definitions that later chunks' messages need).
+    if (complete_ && (last < start_ns_ || first > end_ns_)) return;
     std::vector<std::uint8_t> buf;
     try {
       buf = Decompress(compression, records, n, size, where);
@@ -395,7 +397,6 @@ class McapReader : public Ros2StorageReader {
                                                std::to_string(m.channel) +
                                                ", which the file has not defined");
     }
-    begun_ = true;
     if (!Wanted(m)) return;
     m.data.assign(data, data + n);
     out->push_back(std::move(m));
@@ -414,7 +415,6 @@ class McapReader : public Ros2StorageReader {
   std::vector<std::string> topics_;
   std::uint64_t start_ns_ = 0;
   std::uint64_t end_ns_ = std::numeric_limits<std::uint64_t>::max();
-  bool begun_ = false;
   bool done_ = false;
   std::optional<IoError> error_;
   std::deque<Message> pending_;

@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-30}
-targets=(${FUZZ_TARGETS:-fuzz_bag_reader fuzz_pointcloud2 fuzz_livox fuzz_config fuzz_ply})
+targets=(${FUZZ_TARGETS:-fuzz_bag_reader fuzz_pointcloud2 fuzz_livox fuzz_config fuzz_ply fuzz_ros2_bag fuzz_cdr})
 scripts/install_deps.sh --fuzz
 
 root=$PWD
@@ -40,6 +40,7 @@ for target in "${targets[@]}"; do
   case "$target" in
     fuzz_bag_reader) dict=(-dict="$root/fuzz/dict/bag.dict") ;;
     fuzz_config) dict=(-dict="$root/fuzz/dict/yaml.dict") ;;
+    fuzz_ros2_bag) dict=(-dict="$root/fuzz/dict/ros2.dict") ;;
   esac
   # Run inside the work folder: the input files and artifacts stay there.
   if (cd "$work" && TMPDIR="$PWD" "$root/$build_dir/fuzz/$target" -max_total_time="$seconds" \
