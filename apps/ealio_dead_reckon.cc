@@ -26,7 +26,8 @@
 #include "io/io_error.h"
 #include "io/trajectory.h"
 
-DEFINE_string(bag, "", "ROS1 bag holding the IMU (sensor_msgs/Imu)");
+DEFINE_string(bag, "",
+              "bag (ROS1 .bag, rosbag2 folder, .db3 or .mcap) holding the IMU (sensor_msgs/Imu)");
 DEFINE_string(imu_topic, "/livox/imu", "IMU topic; it must be the reference's body frame");
 DEFINE_string(acc_unit, "g", "unit of the accelerometer: g (Livox) or m/s^2");
 DEFINE_string(ref, "", "reference trajectory (TUM), T_world_body with body = the IMU");

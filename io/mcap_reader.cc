@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "io/bag_format.h"
@@ -83,6 +84,23 @@ const char* OpName(std::uint8_t op) {
   }
 }
 
+// One whole lz4 frame into exactly `size` bytes; a call may stop at a block's end, so it
+// goes on until the frame is complete.
+bool Lz4Frame(const std::uint8_t* in, size_t n, std::uint8_t* out, size_t size) {
+  LZ4F_dctx* ctx = nullptr;
+  if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) return false;
+  size_t done = 0, used = 0, rc = 1;
+  while (rc != 0 && !LZ4F_isError(rc)) {
+    size_t out_size = size - done, in_size = n - used;
+    rc = LZ4F_decompress(ctx, out + done, &out_size, in + used, &in_size, nullptr);
+    done += out_size;
+    used += in_size;
+    if (out_size == 0 && in_size == 0) break;  // no progress: input or output used up
+  }
+  LZ4F_freeDecompressionContext(ctx);
+  return rc == 0 && done == size && used == n;  // 0: the frame is complete
+}
+
 // The chunk's records uncompressed; throws kCorrupt if they do not decompress to `size`.
 std::vector<std::uint8_t> Decompress(const std::string& compression, const std::uint8_t* in,
                                      size_t n, std::uint64_t size, const std::string& where) {
@@ -94,26 +112,23 @@ std::vector<std::uint8_t> Decompress(const std::string& compression, const std::
     if (n != size) throw IoError(IoErrorCode::kCorrupt, where + ": chunk size mismatch");
     return std::vector<std::uint8_t>(in, in + n);
   }
-  std::vector<std::uint8_t> out(size);
+  // Not zero-filled: a corrupt chunk that announces a large size and fails early costs no
+  // memory beyond what it really decompressed.
+  const std::unique_ptr<std::uint8_t[]> out(new std::uint8_t[std::max<std::uint64_t>(size, 1)]);
   bool ok = false;
   if (compression == "zstd") {
-    const size_t got = ZSTD_decompress(out.data(), out.size(), in, n);
+    const size_t got = ZSTD_decompress(out.get(), size, in, n);
     ok = !ZSTD_isError(got) && got == size;
   } else if (compression == "lz4") {
-    LZ4F_dctx* ctx = nullptr;
-    if (!LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) {
-      size_t out_size = out.size(), in_size = n;
-      const size_t rc = LZ4F_decompress(ctx, out.data(), &out_size, in, &in_size, nullptr);
-      ok = rc == 0 && out_size == size && in_size == n;  // 0: the frame is complete
-    }
-    LZ4F_freeDecompressionContext(ctx);
+    ok = Lz4Frame(in, n, out.get(), size);
   } else {
     throw IoError(IoErrorCode::kCorrupt,
                   where + ": unknown chunk compression '" + compression + "'");
   }
-  if (!ok)
+  if (!ok) {
     throw IoError(IoErrorCode::kCorrupt, where + ": " + compression + " chunk does not decompress");
-  return out;
+  }
+  return std::vector<std::uint8_t>(out.get(), out.get() + size);
 }
 
 class McapReader : public Ros2StorageReader {

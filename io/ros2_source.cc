@@ -56,7 +56,31 @@ std::vector<std::string> MetadataFiles(const fs::path& dir) {
   return files;
 }
 
+// metadata.yaml's compression_format ("" when the bag is not compressed).
+std::string MetadataCompression(const fs::path& dir) {
+  std::ifstream in(dir / "metadata.yaml");
+  for (std::string line; std::getline(in, line);) {
+    const auto key = line.find("compression_format:");
+    if (key == std::string::npos) continue;
+    std::string value = line.substr(key + 19);
+    value.erase(0, value.find_first_not_of(" \"'"));
+    value.erase(value.find_last_not_of(" \r\"'") + 1);
+    return value;
+  }
+  return "";
+}
+
 std::vector<std::string> FolderFiles(const fs::path& dir) {
+  const std::string compression = MetadataCompression(dir);
+  if (!compression.empty()) {
+    // rosbag2's own compression (whole files, or each message's data): MCAP's compressed
+    // chunks are read, this is not.
+    throw IoError(IoErrorCode::kNotABag, "rosbag2 '" + dir.string() +
+                                             "' is compressed by rosbag2 (" + compression +
+                                             "), which is not read; record or convert it "
+                                             "without --compression-format (MCAP chunk "
+                                             "compression is read)");
+  }
   std::vector<std::string> files = MetadataFiles(dir);
   if (!files.empty()) return files;
   std::error_code ec;

@@ -12,6 +12,15 @@
 #include "test/common/run_command.h"
 
 namespace ealio {
+namespace io {
+
+void PrintTo(BagFormat format, std::ostream* os) {
+  *os << (format == BagFormat::kRos2Mcap     ? "ros2-mcap"
+          : format == BagFormat::kRos2Sqlite ? "ros2-sqlite"
+                                             : "ros1");
+}
+
+}  // namespace io
 namespace {
 
 // The demo scene, 3 s (2 s still, 1 s moving), in `format`.

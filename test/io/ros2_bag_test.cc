@@ -2,6 +2,7 @@
 // messages as through a ROS1 bag, the same window, bag_info, and the bad inputs.
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -176,6 +177,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Format{"sqlite", BagFormat::kRos2Sqlite, BagCompression::kNone, 0},
                       Format{"mcap", BagFormat::kRos2Mcap, BagCompression::kNone, 0},
                       Format{"mcap_zstd", BagFormat::kRos2Mcap, BagCompression::kZstd, 0},
+                      Format{"mcap_lz4", BagFormat::kRos2Mcap, BagCompression::kLz4, 0},
                       Format{"mcap_lz4_chunks", BagFormat::kRos2Mcap, BagCompression::kLz4, 8192}),
     [](const auto& info) { return std::string(info.param.name); });
 
@@ -185,6 +187,19 @@ TEST(Ros2Bag, ADb3FileAndTheFolderReadAlike) {
   ASSERT_TRUE(fs::exists(dir + "/metadata.yaml"));
   ExpectSame(ReadMessages(db3, Params()), ReadMessages(dir, Params()));
   ExpectSame(ReadMessages(dir + "/metadata.yaml", Params()), ReadMessages(dir, Params()));
+}
+
+TEST(Ros2Bag, ABagCompressedByRosbag2IsRefusedByName) {
+  const std::string dir = Write({"zstd", BagFormat::kRos2Sqlite, BagCompression::kNone, 0});
+  std::ifstream in(dir + "/metadata.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string plain = "compression_format: \"\"";
+  ASSERT_NE(text.find(plain), std::string::npos);
+  text.replace(text.find(plain), plain.size(), "compression_format: zstd");
+  std::ofstream(dir + "/metadata.yaml") << text;
+  const Outcome o = ReadAll(dir, Params());
+  EXPECT_EQ(o.code, IoErrorCode::kNotABag);
+  EXPECT_NE(o.what.find("compressed by rosbag2 (zstd)"), std::string::npos) << o.what;
 }
 
 TEST(Ros2Bag, WriterRefusesCompressionsTheFormatLacks) {
