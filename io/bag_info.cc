@@ -1,9 +1,8 @@
 #include "io/bag_info.h"
 
 #include <algorithm>
-#include <map>
-
 #include <filesystem>
+#include <map>
 
 #include "io/bag_source.h"
 #include "io/io_error.h"
