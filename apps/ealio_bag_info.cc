@@ -1,6 +1,8 @@
-// Prints a summary of a ROS1 bag, like `rosbag info`, with LiDAR statistics; or, with
-// --suggest-config, the configuration ealio_run would infer for it (its config_used.yaml).
+// Prints a summary of a bag, like `rosbag info` (`ros2 bag info` for a rosbag2), with LiDAR
+// statistics; or, with --suggest-config, the configuration ealio_run would infer for it (its
+// config_used.yaml).
 //   ealio_bag_info --bag PATH [--suggest-config [--lidar_topic T] [--imu_topic T]]
+//   (PATH: a ROS1 .bag, a rosbag2 folder, a .db3 or an .mcap)
 #include <cstdio>
 
 #include <gflags/gflags.h>
@@ -11,7 +13,9 @@
 #include "io/io_error.h"
 #include "lio/config_inference.h"
 
-DEFINE_string(bag, "", "the ROS1 bag (format 2.0) to summarise");
+DEFINE_string(bag, "",
+              "the bag to summarise: a ROS1 bag (format 2.0), a rosbag2 folder, a .db3 or an "
+              ".mcap");
 DEFINE_bool(suggest_config, false,
             "print the configuration ealio_run infers for the bag (--suggest-config too)");
 DEFINE_string(lidar_topic, "", "with --suggest-config: the LiDAR topic (default: inferred)");
@@ -47,7 +51,7 @@ int main(int argc, char** argv) {
   if (FLAGS_suggest_config) return SuggestConfig();
   try {
     const ealio::io::BagInfo info = ealio::io::ReadBagInfo(FLAGS_bag);
-    std::printf("path:      %s\n", info.path.c_str());
+    std::printf("path:      %s\nformat:    %s\n", info.path.c_str(), info.format.c_str());
     std::printf("size:      %.1f MB%s\n", info.size_bytes / 1e6,
                 info.indexed ? "" : " (no index: read sequentially)");
     std::printf("start:     %.6f\nend:       %.6f\nduration:  %.3f s\nmessages:  %llu\n",
@@ -58,6 +62,7 @@ int main(int argc, char** argv) {
       std::printf("  %-24s %8llu msgs  %-30s", t.topic.c_str(),
                   static_cast<unsigned long long>(t.count), t.type.c_str());
       if (t.count > 1) std::printf(" %.1f Hz", (t.count - 1) / std::max(t.last - t.first, 1e-9));
+      if (!t.serialization.empty()) std::printf("  serialization: %s", t.serialization.c_str());
       std::printf("\n");
       if (t.lidar) {
         std::printf("    points/scan min %llu mean %.1f max %llu; point-time span %.4f..%.4f s",

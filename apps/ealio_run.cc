@@ -51,7 +51,7 @@
 #include "lio/odometry.h"
 #include "lio/run_writer.h"
 
-DEFINE_string(bag, "", "input ROS1 bag");
+DEFINE_string(bag, "", "input bag: ROS1 .bag, rosbag2 folder, .db3 or .mcap");
 DEFINE_string(clouds, "",
               "input folder of point clouds (.pcd, .ply, KITTI .bin), instead of --bag");
 DEFINE_string(imu_csv, "",
