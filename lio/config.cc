@@ -395,17 +395,22 @@ void CheckDegeneracyAndGuardRanges(const RangeCheck& k, const OdometryParams& p)
   k.AtLeast("guard.max_clock_mismatch_scans", g.max_clock_mismatch_scans, 1);
 }
 
+// `section`.max_condition and .release_condition of a WeakDirectionParams.
+void CheckWeakDirectionRanges(const RangeCheck& k, const std::string& section,
+                              const WeakDirectionParams& w) {
+  k.Rule(section + ".max_condition", w.max_condition, "finite and > 1",
+         std::isfinite(w.max_condition) && w.max_condition > 1.0);
+  k.Rule(section + ".release_condition", w.release_condition,
+         "in (1, " + section + ".max_condition]",
+         w.release_condition > 1.0 && w.release_condition <= w.max_condition);
+}
+
 // The keys of unobservable directions and of the map-update policies.
 void CheckAdaptationRanges(const RangeCheck& k, const OdometryParams& p) {
   const EstimatorParams& e = p.estimator;
   k.Rule("estimator.gicp_along_normal_planarity", e.gicp_along_normal_planarity, "a number",
          !std::isnan(e.gicp_along_normal_planarity));
-  k.Rule("weak_directions.max_condition", e.weak_directions.max_condition, "finite and > 1",
-         std::isfinite(e.weak_directions.max_condition) && e.weak_directions.max_condition > 1.0);
-  k.Rule("weak_directions.release_condition", e.weak_directions.release_condition,
-         "in (1, weak_directions.max_condition]",
-         e.weak_directions.release_condition > 1.0 &&
-             e.weak_directions.release_condition <= e.weak_directions.max_condition);
+  CheckWeakDirectionRanges(k, "weak_directions", e.weak_directions);
   const ZeroVelocityParams& z = p.zero_velocity;
   k.Positive("zero_velocity.max_acc_std", z.max_acc_std);
   k.Positive("zero_velocity.max_gyro_std", z.max_gyro_std);
@@ -413,14 +418,8 @@ void CheckAdaptationRanges(const RangeCheck& k, const OdometryParams& p) {
   k.Positive("zero_velocity.max_gravity_deviation", z.max_gravity_deviation);
   k.AtLeast("zero_velocity.min_samples", z.min_samples, 2);
   k.Positive("zero_velocity.velocity_sigma", z.velocity_sigma);
-  const ImuTrustParams& t = p.imu_trust;
-  k.Within("imu_trust.weak_acc_noise_scale", t.weak_acc_noise_scale, 1e-3, 1.0);
-  k.Rule("imu_trust.max_condition", t.directions.max_condition, "finite and > 1",
-         std::isfinite(t.directions.max_condition) && t.directions.max_condition > 1.0);
-  k.Rule("imu_trust.release_condition", t.directions.release_condition,
-         "in (1, imu_trust.max_condition]",
-         t.directions.release_condition > 1.0 &&
-             t.directions.release_condition <= t.directions.max_condition);
+  k.Within("imu_trust.weak_acc_noise_scale", p.imu_trust.weak_acc_noise_scale, 1e-3, 1.0);
+  CheckWeakDirectionRanges(k, "imu_trust", p.imu_trust.directions);
   const degeneracy::MapUpdateParams& m = p.map_update;
   k.Positive("map_update.uncertainty_fraction", m.uncertainty_fraction);
   k.Positive("map_update.uncertainty_lever", m.uncertainty_lever);
