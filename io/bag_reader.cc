@@ -19,7 +19,50 @@ constexpr int kMaxListedWarnings = 20;
 // wrong configuration or a foreign layout, and the reader stops with the last error.
 constexpr int kMaxBadMessagesInARow = 20;
 
+void ShiftTimes(double offset, LidarScan* scan) {
+  scan->time_begin += offset;
+  scan->time_end += offset;
+  for (LidarPoint& p : scan->points) p.time += offset;
+}
+
 }  // namespace
+
+MessageType LidarMessageType(LidarFormat format) {
+  return format == LidarFormat::kLivoxCustom ? MessageType::kLivoxCustom
+                                             : MessageType::kPointCloud2;
+}
+
+void DecodeMessage(MessageType type, const BagReaderParams& params, const std::string& what,
+                   std::vector<std::uint8_t>* bytes, BagMessage* msg, BagStats* stats) {
+  switch (type) {
+    case MessageType::kImu:
+      msg->kind = BagMessageKind::kImu;
+      msg->imu = DecodeImu(*bytes, params.imu_acc_scale, what);
+      break;
+    case MessageType::kPoseStamped:
+      msg->kind = BagMessageKind::kPose;
+      msg->pose = DecodePose(*bytes, what);
+      break;
+    case MessageType::kLivoxCustom:
+      msg->kind = BagMessageKind::kLidar;
+      msg->scan =
+          DecodeLivoxCloud(DecodeLivox(*bytes, what), what, &stats->points_dropped_nonfinite);
+      break;
+    case MessageType::kPointCloud2: {
+      msg->kind = BagMessageKind::kLidar;
+      CloudDecodeStats cs;
+      msg->scan = DecodeCloud(DecodePointCloud2(*bytes, what), params.cloud, what, &cs);
+      stats->points_dropped_nonfinite += cs.points_dropped_nonfinite;
+      if (!cs.has_point_time) ++stats->scans_without_point_time;
+      break;
+    }
+    case MessageType::kOdometry:
+      break;
+  }
+  if (msg->kind == BagMessageKind::kLidar && params.lidar_time_offset != 0.0) {
+    ShiftTimes(params.lidar_time_offset, &msg->scan);
+  }
+}
 
 struct BagReader::Impl {
   std::string path;
@@ -120,45 +163,13 @@ struct BagReader::Impl {
 
   void Decode(SourceMessage& raw, const std::string& what, BagMessage* msg) {
     const std::string& topic = raw.connection->topic;
-    switch (expected.at(topic)) {
-      case MessageType::kImu:
-        msg->kind = BagMessageKind::kImu;
-        msg->imu = DecodeImu(raw.data, params.imu_acc_scale, what);
-        break;
-      case MessageType::kPoseStamped:
-        msg->kind = BagMessageKind::kPose;
-        msg->pose = DecodePose(raw.data, what);
-        break;
-      case MessageType::kLivoxCustom:
-        msg->kind = BagMessageKind::kLidar;
-        msg->scan =
-            DecodeLivoxCloud(DecodeLivox(raw.data, what), what, &stats.points_dropped_nonfinite);
-        break;
-      case MessageType::kPointCloud2: {
-        msg->kind = BagMessageKind::kLidar;
-        CloudDecodeStats cs;
-        msg->scan = DecodeCloud(DecodePointCloud2(raw.data, what), params.cloud, what, &cs);
-        stats.points_dropped_nonfinite += cs.points_dropped_nonfinite;
-        if (!cs.has_point_time) {
-          ++stats.scans_without_point_time;
-          Warn("topic " + topic +
-               ": PointCloud2 without per-point time; scans are taken as "
-               "instantaneous (no undistortion: expect a worse trajectory while moving)");
-        }
-        break;
-      }
-      case MessageType::kOdometry:
-        break;
+    const std::uint64_t without_time = stats.scans_without_point_time;
+    DecodeMessage(expected.at(topic), params, what, &raw.data, msg, &stats);
+    if (stats.scans_without_point_time > without_time) {
+      Warn("topic " + topic +
+           ": PointCloud2 without per-point time; scans are taken as "
+           "instantaneous (no undistortion: expect a worse trajectory while moving)");
     }
-    if (msg->kind == BagMessageKind::kLidar && params.lidar_time_offset != 0.0) {
-      ShiftTimes(params.lidar_time_offset, &msg->scan);
-    }
-  }
-
-  static void ShiftTimes(double offset, LidarScan* scan) {
-    scan->time_begin += offset;
-    scan->time_end += offset;
-    for (LidarPoint& p : scan->points) p.time += offset;
   }
 
   // Judges a decoded message's times against its neighbours; false to drop it.
@@ -211,9 +222,7 @@ BagReader::BagReader(const std::string& path, const BagReaderParams& params)
   impl_->path = path;
   impl_->params = params;
   if (!params.lidar_topic.empty()) {
-    impl_->expected[params.lidar_topic] = params.lidar_format == LidarFormat::kLivoxCustom
-                                              ? MessageType::kLivoxCustom
-                                              : MessageType::kPointCloud2;
+    impl_->expected[params.lidar_topic] = LidarMessageType(params.lidar_format);
   }
   if (!params.imu_topic.empty()) impl_->expected[params.imu_topic] = MessageType::kImu;
   if (!params.gt_topic.empty()) impl_->expected[params.gt_topic] = MessageType::kPoseStamped;

@@ -10,6 +10,7 @@
 
 #include "core/types.h"
 #include "io/measurement_reader.h"
+#include "io/message_decode.h"
 #include "io/point_cloud.h"
 
 namespace ealio::io {
@@ -62,6 +63,17 @@ class BagReader final : public MeasurementReader {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The message type a LiDAR topic of `format` carries.
+MessageType LidarMessageType(LidarFormat format);
+
+// One serialized ROS1 message of `type` as the reader decodes it, for any source of such
+// bytes (a bag, a live subscription): the acceleration times params.imu_acc_scale, a scan's
+// points by params.cloud and shifted by params.lidar_time_offset, non-finite points dropped
+// and counted in *stats (with a PointCloud2 without per-point time). Sets msg's kind and
+// payload, not its topic and stamp. Throws IoError (kCorrupt, kBadMessage) naming `what`.
+void DecodeMessage(MessageType type, const BagReaderParams& params, const std::string& what,
+                   std::vector<std::uint8_t>* bytes, BagMessage* msg, BagStats* stats);
 
 // Every IMU sample of `topic` in `path`, in time order, the accelerometer times acc_scale;
 // and every geometry_msgs/PoseStamped of `topic`. For tools that want one stream whole (the
