@@ -410,6 +410,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
 
 void Odometry::AssessAndUpdateMap(const SolveReport& scored, bool registered, const BodyScan& body,
                                   double hessian_ms, Estimate* e) {
+  if (params_.keep_scan_points) e->points_imu = body.points;
   auto t0 = Clock::now();
   if (scored.lidar_used) {
     e->degeneracy.assessment = degeneracy::AssessDegeneracy(

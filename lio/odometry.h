@@ -64,6 +64,9 @@ struct Estimate {
   std::size_t map_voxels = 0;
   StageTimings timings;
   std::vector<std::string> warnings;  // what went wrong with this scan's data, with times
+  // With keep_scan_points: the downsampled points the scan was registered with, in the IMU
+  // frame at `time` (state's T_world_imu puts them in the world).
+  std::vector<Eigen::Vector3d> points_imu;
   // Set when the divergence guard rejected the solve (or an IMU gap could not be bridged):
   // the state is the restart from the last trusted one and the map was cleared.
   DivergenceReason reset = DivergenceReason::kNone;

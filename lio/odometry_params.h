@@ -121,6 +121,9 @@ struct OdometryParams {
   int threads = 0;
   // Without an IMU (input.imu_topic: none): a constant-velocity motion prior in its place.
   LidarOnlyParams lidar_only;
+  // Copies each scan's downsampled, undistorted points into its Estimate (points_imu), for a
+  // caller that shows the registered scan (the live node); off, nothing is copied.
+  bool keep_scan_points = false;
 };
 
 // Applies the mode to the dependent switches (angle residual, map-update policy, Hessian).
