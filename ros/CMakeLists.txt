@@ -1,0 +1,32 @@
+# The live ROS1 node (configured only where cmake/EalioRos1.cmake found ROS1). The edge code
+# is a small library of its own so that its tests link it without the node's main.
+add_library(ealio_ros_edge STATIC live_input.cc ros_messages.cc)
+target_link_libraries(ealio_ros_edge PUBLIC ealio::lio ealio_deps::ros1)
+ealio_set_target_properties(ealio_ros_edge)
+
+add_executable(ealio_ros ealio_ros.cc)
+target_link_libraries(ealio_ros PRIVATE ealio_ros_edge)
+ealio_set_target_properties(ealio_ros)
+
+# A ROS package in the build tree too (package.xml, the node and launch/ beside it), so that
+# `ROS_PACKAGE_PATH=build/ros rosrun ealio ealio_ros` and roslaunch find it before installing.
+configure_file(package.xml ${CMAKE_CURRENT_BINARY_DIR}/package.xml COPYONLY)
+configure_file(launch/ealio.launch ${CMAKE_CURRENT_BINARY_DIR}/launch/ealio.launch COPYONLY)
+install(TARGETS ealio_ros DESTINATION ${CMAKE_INSTALL_LIBDIR}/ealio)
+install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/ealio)
+install(DIRECTORY launch/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ealio/launch)
+
+if(EALIO_BUILD_TESTS)
+  # A ROS master, the node and a bag played into it (test/ros/live_node_test.py).
+  find_program(EALIO_ROSMASTER rosmaster)
+  if(EALIO_ROSMASTER AND TARGET ealio_run AND TARGET ealio_sim)
+    add_test(NAME ros_live_node
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/ros/live_node_test.py
+        --build ${PROJECT_BINARY_DIR} --source ${PROJECT_SOURCE_DIR}
+        --work ${CMAKE_CURRENT_BINARY_DIR}/live_node_test)
+    set_tests_properties(ros_live_node PROPERTIES LABELS ros TIMEOUT 120)
+  else()
+    message(STATUS "ealio: rosmaster not found: the live node's test is not registered "
+                   "(scripts/install_deps.sh installs it)")
+  endif()
+endif()
