@@ -27,6 +27,15 @@ foreach(_dir IN ITEMS ${EALIO_MODULES} apps)
   gtest_discover_tests(${_exe} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${_dir} TIMEOUT 900)
 endforeach()
 
+# The live ROS1 node's edge (built only where ROS1 is found).
+if(TARGET ealio_ros_edge)
+  file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/ros/*_test.cc")
+  add_executable(ealio_ros_tests ${_srcs})
+  target_link_libraries(ealio_ros_tests PRIVATE ealio_ros_edge GTest::gtest GTest::gtest_main)
+  ealio_set_target_properties(ealio_ros_tests)
+  gtest_discover_tests(ealio_ros_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ros TIMEOUT 900)
+endif()
+
 # Tests that run the command-line tools need them built first.
 if(EALIO_BUILD_APPS)
   foreach(_pair IN ITEMS "eval:ealio_eval" "eval:ealio_dead_reckon" "io:ealio_bag_info" "sim:ealio_sim" "sim:ealio_bag_info" "apps:ealio_run" "apps:ealio_map_eval" "apps:ealio_scan_degeneracy" "apps:ealio_sim" "apps:ealio_eval" "apps:ealio_dead_reckon" "apps:ealio_bag_info")
