@@ -12,6 +12,10 @@ PACKAGES=(
   librosbag-storage-dev libroslz4-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-rosbag python3-matplotlib python3-numpy python3-yaml
+  # The live node (ros/) and its test: roscpp, a master, and rospy to play and record.
+  libroscpp-dev libtopic-tools-dev libtf2-msgs-dev libdiagnostic-msgs-dev
+  python3-rosmaster python3-rospy python3-roslaunch python3-nav-msgs python3-tf2-msgs
+  python3-diagnostic-msgs
 )
 # libclang_rt.fuzzer is in libclang-rt-14-dev, which clang only recommends.
 FUZZ_PACKAGES=(clang libclang-rt-14-dev llvm-14)
