@@ -15,18 +15,3 @@ configure_file(launch/ealio.launch ${CMAKE_CURRENT_BINARY_DIR}/launch/ealio.laun
 install(TARGETS ealio_ros DESTINATION ${CMAKE_INSTALL_LIBDIR}/ealio)
 install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/ealio)
 install(DIRECTORY launch/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ealio/launch)
-
-if(EALIO_BUILD_TESTS)
-  # A ROS master, the node and a bag played into it (test/ros/live_node_test.py).
-  find_program(EALIO_ROSMASTER rosmaster)
-  if(EALIO_ROSMASTER AND TARGET ealio_run AND TARGET ealio_sim)
-    add_test(NAME ros_live_node
-      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/ros/live_node_test.py
-        --build ${PROJECT_BINARY_DIR} --source ${PROJECT_SOURCE_DIR}
-        --work ${CMAKE_CURRENT_BINARY_DIR}/live_node_test)
-    set_tests_properties(ros_live_node PROPERTIES LABELS ros TIMEOUT 120)
-  else()
-    message(STATUS "ealio: rosmaster not found: the live node's test is not registered "
-                   "(scripts/install_deps.sh installs it)")
-  endif()
-endif()

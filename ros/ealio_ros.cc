@@ -120,6 +120,11 @@ class Node {
     path_.header.frame_id = options_.frames.world;
     lidar_sub_ = Subscribe(nh, input.lidar_topic, options_.lidar_queue);
     imu_sub_ = Subscribe(nh, input.imu_topic, options_.imu_queue);
+    if (config_.input.start != 0.0 || config_.input.duration > 0.0) {
+      ROS_WARN_STREAM("ealio_ros: input.start and input.duration of "
+                      << options_.config_path << " select part of a bag; "
+                      << "live, every message is used");
+    }
     ROS_INFO_STREAM("ealio_ros: " << config_.name << " ("
                                   << lio::ToString(config_.odometry.estimator.mode) << "), LiDAR "
                                   << input.lidar_topic << ", IMU " << input.imu_topic);

@@ -34,6 +34,18 @@ if(TARGET ealio_ros_edge)
   target_link_libraries(ealio_ros_tests PRIVATE ealio_ros_edge GTest::gtest GTest::gtest_main)
   ealio_set_target_properties(ealio_ros_tests)
   gtest_discover_tests(ealio_ros_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ros TIMEOUT 900)
+  # A private ROS master, the node and a bag played into it (test/ros/live_node_test.py).
+  find_program(EALIO_ROSMASTER rosmaster)
+  if(EALIO_ROSMASTER AND TARGET ealio_run AND TARGET ealio_sim)
+    add_test(NAME ros_live_node
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ros/live_node_test.py
+        --build ${PROJECT_BINARY_DIR} --source ${PROJECT_SOURCE_DIR}
+        --work ${CMAKE_CURRENT_BINARY_DIR}/ros_live_node)
+    set_tests_properties(ros_live_node PROPERTIES LABELS ros TIMEOUT 120)
+  else()
+    message(STATUS "ealio: rosmaster not found: the live node's test ros_live_node is not "
+                   "registered (scripts/install_deps.sh installs python3-rosmaster)")
+  endif()
 endif()
 
 # Tests that run the command-line tools need them built first.

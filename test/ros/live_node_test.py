@@ -13,6 +13,7 @@ import os
 import shutil
 import signal
 import socket
+import struct
 import subprocess
 import sys
 import time
@@ -85,6 +86,16 @@ def wait_for(condition, timeout, what):
         time.sleep(0.02)
 
 
+def cloud_summary(raw):
+    """(stamp, frame_id, points) of a serialized sensor_msgs/PointCloud2, read as it starts:
+    header (seq, stamp, frame_id), height, width."""
+    import genpy
+    _, secs, nsecs, frame_len = struct.unpack_from("<4I", raw._buff, 0)
+    frame = raw._buff[16:16 + frame_len].decode()
+    height, width = struct.unpack_from("<2I", raw._buff, 16 + frame_len)
+    return genpy.Time(secs, nsecs), frame, height * width
+
+
 class Recorder:
     """The node's outputs as they arrive."""
 
@@ -92,7 +103,7 @@ class Recorder:
         from diagnostic_msgs.msg import DiagnosticArray
         from nav_msgs.msg import Odometry, Path
         from tf2_msgs.msg import TFMessage
-        self.odometry, self.tf, self.diagnostics = [], [], []
+        self.odometry, self.tf, self.diagnostics, self.scans, self.maps = [], [], [], [], []
         self.path = None
         self.subs = [
             rospy.Subscriber(NODE + "/odometry", Odometry, self.odometry.append, queue_size=10000),
@@ -100,6 +111,10 @@ class Recorder:
             rospy.Subscriber(NODE + "/path", Path, self.on_path, queue_size=10000),
             rospy.Subscriber(NODE + "/degeneracy", DiagnosticArray, self.diagnostics.append,
                              queue_size=10000),
+            rospy.Subscriber(NODE + "/cloud_registered", rospy.AnyMsg,
+                             lambda m: self.scans.append(cloud_summary(m)), queue_size=10000),
+            rospy.Subscriber(NODE + "/map", rospy.AnyMsg,
+                             lambda m: self.maps.append(cloud_summary(m)), queue_size=10000),
         ]
 
     def on_path(self, msg):
@@ -182,6 +197,15 @@ def check_messages(rec, live, tum_poses):
             fail("Odometry %d has no pose covariance" % i)
     if len(rec.diagnostics) != len(rec.odometry):
         fail("%d degeneracy messages for %d Odometry" % (len(rec.diagnostics), len(rec.odometry)))
+    if [s[0] for s in rec.scans] != [o.header.stamp for o in rec.odometry]:
+        fail("%d registered scans for %d Odometry, or at other stamps" %
+             (len(rec.scans), len(rec.odometry)))
+    if any(frame != "world" for _, frame, _ in rec.scans) or max(n for _, _, n in rec.scans) == 0:
+        fail("the registered scans are not in the world frame, or empty")
+    # One map at the first estimate, then one every 5 s of data (~map_period's default).
+    if len(rec.maps) < 2 or rec.maps[-1][1] != "world" or rec.maps[-1][2] <= rec.maps[0][2]:
+        fail("the map was published %d times, last with %s points" %
+             (len(rec.maps), rec.maps[-1][2] if rec.maps else "no"))
 
 
 def check_launch_file(build, config, out, env):
@@ -285,8 +309,10 @@ def main():
             rospy.signal_shutdown("done")
         procs.stop_all()
     print("live_node_test: %d messages played, %d poses as ealio_run's (largest difference "
-          "%.2g m), Odometry, /tf and Path agree; %.1f s" %
-          (played, len(got), worst, time.monotonic() - t_start))
+          "%.2g m); Odometry, /tf, Path, %d registered scans and %d degeneracy messages agree, "
+          "%d maps (last %d points); %.1f s" %
+          (played, len(got), worst, len(rec.scans), len(rec.diagnostics), len(rec.maps),
+           rec.maps[-1][2], time.monotonic() - t_start))
 
 
 if __name__ == "__main__":
