@@ -198,9 +198,12 @@ class Node {
     path_.header.stamp = ros::Time(e.time);
     path_.poses.push_back(ToPoseStamped(e, options_.frames));
     path_pub_.publish(path_);
-    if (options_.publish_scan) scan_pub_.publish(ToWorldCloud(e, options_.frames));
     degeneracy_pub_.publish(ToDiagnostics(e));
-    if (options_.map_period > 0 && e.time >= next_map_time_) {
+    // The clouds are built only for a listener: the map is a copy of every point it holds.
+    if (options_.publish_scan && scan_pub_.getNumSubscribers() > 0) {
+      scan_pub_.publish(ToWorldCloud(e, options_.frames));
+    }
+    if (options_.map_period > 0 && e.time >= next_map_time_ && map_pub_.getNumSubscribers() > 0) {
       map_pub_.publish(ToMapCloud(odometry_.map(), e.time, options_.frames.world));
       next_map_time_ = e.time + options_.map_period;
     }

@@ -61,8 +61,8 @@ class Processes:
 
     def start(self, cmd, log, env):
         out = open(log, "w")
-        proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, env=env,
-                                start_new_session=True)
+        # In the test's own process group: whatever stops the test stops them too.
+        proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, env=env)
         self.procs.append((proc, out))
         return proc
 
