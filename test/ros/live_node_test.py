@@ -4,8 +4,9 @@ trajectory ealio_run gives on the bag, and what it publishes agrees with itself.
 
 Starts a private rosmaster on a free loopback port, ealio_ros with the simulator's config,
 and this script as a ROS node that plays the bag's LiDAR and IMU topics at their own pace (as
-`rosbag play` does) and records the node's outputs; then stops the node with SIGINT and
-compares its run folder with ealio_run's. Every process it starts is stopped, on failure too.
+`rosbag play` does, the IMU on a remapped name) and records the node's outputs; then stops the
+node with SIGINT and compares its run folder with ealio_run's. The launch file is read by
+roslaunch from the build tree. Every process it starts is stopped, on failure too.
 """
 
 import argparse
@@ -21,6 +22,8 @@ import time
 LIDAR_TOPIC = "/livox/lidar"
 IMU_TOPIC = "/livox/imu"
 NODE = "/ealio"
+# The IMU is played on another name and the node remapped to it, as a launch file's <remap>.
+IMU_PLAYED_AS = "/sensors/imu"
 POSITION_TOLERANCE = 1e-3  # m, node against ealio_run
 MESSAGE_TOLERANCE = 1e-6  # m, the node's messages against its own trajectory.tum
 
@@ -144,9 +147,10 @@ def play(rospy, rosbag, genpy, bag_path):
         for topic in topics:
             _, raw, _ = next(bag.read_messages(topics=[topic], raw=True))
             classes[topic] = raw_class(genpy, raw[4])
-            pubs[topic] = rospy.Publisher(topic, classes[topic], queue_size=100000)
+            name = IMU_PLAYED_AS if topic == IMU_TOPIC else topic
+            pubs[topic] = rospy.Publisher(name, classes[topic], queue_size=100000)
         wait_for(lambda: all(p.get_num_connections() > 0 for p in pubs.values()), 20,
-                 "ealio_ros to subscribe to " + " and ".join(topics))
+                 "ealio_ros to subscribe to %s and %s" % (LIDAR_TOPIC, IMU_PLAYED_AS))
         start_wall, start_bag, count = None, None, 0
         for topic, raw, t in bag.read_messages(topics=topics, raw=True):
             if start_wall is None:
@@ -273,7 +277,8 @@ def main():
                     env)
         wait_for(lambda: rosgraph.Master("/live_node_test").is_online(), 20, "the ROS master")
         node = procs.start([args.build + "/ros/ealio_ros", "__name:=ealio", "_config:=" + config,
-                            "_out:=" + live], os.path.join(args.work, "node.log"), env)
+                            "_out:=" + live, IMU_TOPIC + ":=" + IMU_PLAYED_AS],
+                           os.path.join(args.work, "node.log"), env)
         rospy.init_node("live_node_test", disable_signals=True)
         rec = Recorder(rospy)
         wait_for(lambda: rec.connected() or node.poll() is not None, 20,
