@@ -1,6 +1,7 @@
 #include "ros/ros_messages.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include <sensor_msgs/point_cloud2_iterator.h>
@@ -27,22 +28,19 @@ void Diagonal(double a, double b, boost::array<double, 36>* cov) {
   }
 }
 
-// An unorganised cloud of `count` points with the float32 fields named.
-sensor_msgs::PointCloud2 EmptyCloud(double time, const std::string& frame,
-                                    const std::vector<std::string>& fields, std::size_t count) {
+// An unorganised cloud of `count` points, float32 x y z and, unless null, a fourth field.
+sensor_msgs::PointCloud2 EmptyCloud(double time, const std::string& frame, const char* fourth,
+                                    std::size_t count) {
   sensor_msgs::PointCloud2 cloud;
   cloud.header.stamp = ros::Time(time);
   cloud.header.frame_id = frame;
   sensor_msgs::PointCloud2Modifier modifier(cloud);
-  if (fields.size() == 3) {
-    modifier.setPointCloud2Fields(3, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1,
-                                  sensor_msgs::PointField::FLOAT32, "z", 1,
-                                  sensor_msgs::PointField::FLOAT32);
+  constexpr int kFloat = sensor_msgs::PointField::FLOAT32;
+  if (fourth == nullptr) {
+    modifier.setPointCloud2Fields(3, "x", 1, kFloat, "y", 1, kFloat, "z", 1, kFloat);
   } else {
-    modifier.setPointCloud2Fields(4, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1,
-                                  sensor_msgs::PointField::FLOAT32, "z", 1,
-                                  sensor_msgs::PointField::FLOAT32, fields[3].c_str(), 1,
-                                  sensor_msgs::PointField::FLOAT32);
+    modifier.setPointCloud2Fields(4, "x", 1, kFloat, "y", 1, kFloat, "z", 1, kFloat, fourth, 1,
+                                  kFloat);
   }
   modifier.resize(count);
   cloud.is_dense = true;
@@ -114,8 +112,7 @@ geometry_msgs::TransformStamped ToTransform(const lio::Estimate& e, const Frames
 }
 
 sensor_msgs::PointCloud2 ToWorldCloud(const lio::Estimate& e, const Frames& frames) {
-  sensor_msgs::PointCloud2 cloud =
-      EmptyCloud(e.time, frames.world, {"x", "y", "z"}, e.points_imu.size());
+  sensor_msgs::PointCloud2 cloud = EmptyCloud(e.time, frames.world, nullptr, e.points_imu.size());
   const Eigen::Matrix3d R = e.state.q_world_imu.toRotationMatrix();
   std::uint8_t* row = cloud.data.data();
   for (const Eigen::Vector3d& p_imu : e.points_imu) {
@@ -129,7 +126,7 @@ sensor_msgs::PointCloud2 ToMapCloud(const mapping::VoxelMap& map, double time,
                                     const std::string& frame) {
   std::size_t count = 0;
   map.ForEachVoxel([&](const mapping::Voxel& v) { count += v.num_points; });
-  sensor_msgs::PointCloud2 cloud = EmptyCloud(time, frame, {"x", "y", "z", "intensity"}, count);
+  sensor_msgs::PointCloud2 cloud = EmptyCloud(time, frame, "intensity", count);
   std::uint8_t* row = cloud.data.data();
   map.ForEachVoxel([&](const mapping::Voxel& v) {
     const float confidence = static_cast<float>(v.confidence);
