@@ -202,7 +202,8 @@ TEST_P(RealSequence, TracksThePublishedPosesLidarOnly) {
   fs::remove_all(out);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllModes, RealSequence, ::testing::Values("baseline", "angle", "full"));
+INSTANTIATE_TEST_SUITE_P(AllModes, RealSequence, ::testing::Values("baseline", "angle", "full"),
+                         [](const auto& info) { return info.param; });
 
 }  // namespace
 }  // namespace ealio
