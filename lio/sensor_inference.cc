@@ -102,11 +102,12 @@ TopicChoice ChooseImu(const io::BagProbe& probe, const std::string& lidar_topic,
   const auto all = Candidates(probe, false);
   if (!wanted.empty()) return Wanted(probe, all, wanted, "n IMU");
   if (all.empty()) {
-    throw ConfigError("bag '" + probe.path +
-                      "' has no sensor_msgs/Imu topic with messages in its " + Window(probe) +
-                      ": a run without an IMU needs `input.imu: none` in a config (LiDAR-only "
-                      "mode); its topics: " +
-                      AllTopics(probe));
+    throw ConfigError(
+        "bag '" + probe.path + "' has no sensor_msgs/Imu topic with messages in its " +
+        Window(probe) +
+        ": a run without an IMU needs `input.imu_topic: none` in a config (the LiDAR-only "
+        "mode); its topics: " +
+        AllTopics(probe));
   }
   const std::string ns = Namespace(lidar_topic);
   auto rank = [&](const io::ProbedTopic* t) {

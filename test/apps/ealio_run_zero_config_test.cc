@@ -85,7 +85,7 @@ TEST(EalioRunZeroConfig, ABagWithoutAnImuIsRefused) {
   lio::testing::WriteSensorBag(bag, lio::testing::SensorBag());
   const CommandResult r = RunTool("ealio_run", "--bag " + bag + " --out " + out);
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("input.imu: none"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("input.imu_topic: none"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
   fs::remove(bag);
 }

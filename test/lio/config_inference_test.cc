@@ -114,7 +114,7 @@ TEST(ConfigInference, ABagWithoutAnImuIsRefusedNamingTheLidarOnlySwitch) {
   SensorBag b;
   const std::string error = ErrorOf(b, "no_imu");
   EXPECT_NE(error.find("no sensor_msgs/Imu topic"), std::string::npos) << error;
-  EXPECT_NE(error.find("input.imu: none"), std::string::npos) << error;
+  EXPECT_NE(error.find("input.imu_topic: none"), std::string::npos) << error;
 }
 
 TEST(ConfigInference, ABagWithoutALidarIsRefused) {
