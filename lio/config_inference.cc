@@ -137,7 +137,8 @@ void InferExtrinsic(const io::BagProbe& probe, const io::ProbedTopic& lidar,
 
 // Without a config: the shipped config of the sensor, the external-IMU figures where the
 // IMU is not the LiDAR's own.
-void UseShippedConfig(const io::ProbedTopic& lidar, const io::ProbedTopic& imu,
+// `imu` null: the LiDAR alone.
+void UseShippedConfig(const io::ProbedTopic& lidar, const io::ProbedTopic* imu,
                       const std::string& dir, Assembly* file, ResolvedConfig* out) {
   const LidarKind kind = KindOf(lidar);
   const std::string base = TemplateFile(kind);
@@ -150,11 +151,54 @@ void UseShippedConfig(const io::ProbedTopic& lidar, const io::ProbedTopic& imu,
   }
   file->SetFrom(dir + "/" + base, "");
   out->base = "config/" + base + " (the shipped config of a " + KindName(kind) + ")";
-  if (kind != LidarKind::kSpinning && !IsBuiltInImu(lidar, imu)) {
+  if (imu != nullptr && kind != LidarKind::kSpinning && !IsBuiltInImu(lidar, *imu)) {
     file->SetFrom(dir + "/velodyne.yaml", "config/velodyne.yaml: an external IMU's figures",
                   ImuNoiseKeys());
     out->base += ", the IMU's figures from config/velodyne.yaml (an external IMU)";
   }
+}
+
+void InferLidarFormat(const std::set<std::string>& missing, const io::ProbedTopic& lidar,
+                      Inference* inf) {
+  if (missing.count("input.lidar_format")) {
+    inf->Add("input.lidar_format", lidar.livox_custom ? "livox" : "pointcloud2", lidar.type);
+  }
+  if (missing.count("input.point_time")) {
+    if (lidar.livox_custom) {
+      inf->Add("input.point_time", "auto", "CustomMsg: per-point offset_time");
+    } else {
+      inf->Add("input.point_time", lidar.point_time,
+               lidar.point_time == "none" ? "no known per-point time field: scans taken as "
+                                            "instantaneous"
+                                          : "the first cloud's per-point time field");
+    }
+  }
+  if (lidar.point_time == "none" && !lidar.livox_custom && missing.count("input.point_time")) {
+    inf->out->warnings.push_back(lidar.topic +
+                                 ": PointCloud2 without a known per-point time field; "
+                                 "scans are not undistorted");
+  }
+}
+
+// A bag without an IMU runs the LiDAR alone (lio/constant_velocity.h): no unit to read, and
+// the body frame is the LiDAR's.
+void InferLidarOnlyKeys(const InferenceRequest& request, const std::set<std::string>& missing,
+                        const io::ProbedTopic& lidar, const TopicChoice& lidar_choice,
+                        Assembly* file, ResolvedConfig* out) {
+  Inference inf{file, out};
+  if (request.config.empty()) UseShippedConfig(lidar, nullptr, request.config_dir, file, out);
+  if (lidar_choice.topic) {
+    inf.Add("input.lidar_topic", YamlString(lidar.topic), lidar_choice.why);
+  }
+  inf.Add("input.imu_topic", "none", "the bag has no sensor_msgs/Imu topic: the LiDAR alone");
+  InferLidarFormat(missing, lidar, &inf);
+  if (missing.count(kTranslation)) {
+    inf.Add(kTranslation, "[0.0, 0.0, 0.0]", "no IMU: the body frame is the LiDAR's");
+    inf.Add(kRotation, "[0.0, 0.0, 0.0, 1.0]", "no IMU: the body frame is the LiDAR's");
+  }
+  out->warnings.push_back(
+      "no IMU topic in the bag: running the LiDAR alone (a constant-velocity "
+      "motion model; weaker than with an IMU where the geometry degrades)");
 }
 
 void InferSensorKeys(const InferenceRequest& request, const std::set<std::string>& missing,
@@ -172,6 +216,10 @@ void InferSensorKeys(const InferenceRequest& request, const std::set<std::string
     lidar_name = lidar_choice.topic->topic;
   }
   const io::ProbedTopic& lidar = Topic(probe, lidar_name, "LiDAR");
+  if (missing.count("input.imu_topic") && !HasImu(probe)) {
+    InferLidarOnlyKeys(request, missing, lidar, lidar_choice, file, out);
+    return;
+  }
   std::string imu_name =
       request.imu_topic.empty() ? Unquoted(file->Value("input.imu_topic")) : request.imu_topic;
   if (missing.count("input.imu_topic")) {
@@ -180,32 +228,15 @@ void InferSensorKeys(const InferenceRequest& request, const std::set<std::string
   }
   const io::ProbedTopic& imu = Topic(probe, imu_name, "IMU");
   // The shipped file first: the keys read off the bag replace its values.
-  if (request.config.empty()) UseShippedConfig(lidar, imu, request.config_dir, file, out);
+  if (request.config.empty()) UseShippedConfig(lidar, &imu, request.config_dir, file, out);
   if (lidar_choice.topic) inf.Add("input.lidar_topic", YamlString(lidar_name), lidar_choice.why);
   if (imu_choice.topic) inf.Add("input.imu_topic", YamlString(imu_name), imu_choice.why);
-  if (missing.count("input.lidar_format")) {
-    inf.Add("input.lidar_format", lidar.livox_custom ? "livox" : "pointcloud2", lidar.type);
-  }
-  if (missing.count("input.point_time")) {
-    if (lidar.livox_custom) {
-      inf.Add("input.point_time", "auto", "CustomMsg: per-point offset_time");
-    } else {
-      inf.Add("input.point_time", lidar.point_time,
-              lidar.point_time == "none" ? "no known per-point time field: scans taken as "
-                                           "instantaneous"
-                                         : "the first cloud's per-point time field");
-    }
-  }
+  InferLidarFormat(missing, lidar, &inf);
   if (missing.count("input.imu_acc_unit")) {
     const UnitChoice u = InferAccUnit(probe, imu);
     inf.Add("input.imu_acc_unit", u.unit, u.why);
   }
   if (missing.count(kTranslation)) InferExtrinsic(probe, lidar, imu, request.config_dir, &inf);
-  if (lidar.point_time == "none" && !lidar.livox_custom && missing.count("input.point_time")) {
-    out->warnings.push_back(lidar.topic +
-                            ": PointCloud2 without a known per-point time field; "
-                            "scans are not undistorted");
-  }
 }
 
 std::vector<std::string> Header(const InferenceRequest& request, const ResolvedConfig& out) {

@@ -97,6 +97,8 @@ bool IsBuiltInImu(const io::ProbedTopic& lidar, const io::ProbedTopic& imu) {
   return livox && !Namespace(lidar.topic).empty() && Namespace(lidar.topic) == Namespace(imu.topic);
 }
 
+bool HasImu(const io::BagProbe& probe) { return !Candidates(probe, false).empty(); }
+
 TopicChoice ChooseImu(const io::BagProbe& probe, const std::string& lidar_topic,
                       const std::string& wanted) {
   const auto all = Candidates(probe, false);

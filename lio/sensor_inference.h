@@ -37,6 +37,8 @@ struct TopicChoice {
 TopicChoice ChooseLidar(const io::BagProbe& probe, const std::string& wanted);
 TopicChoice ChooseImu(const io::BagProbe& probe, const std::string& lidar_topic,
                       const std::string& wanted);
+// Whether the bag has a sensor_msgs/Imu topic with messages in the probed window.
+bool HasImu(const io::BagProbe& probe);
 
 // Whether `imu` sits in the namespace of a Livox `lidar`: its built-in IMU.
 bool IsBuiltInImu(const io::ProbedTopic& lidar, const io::ProbedTopic& imu);

@@ -10,6 +10,10 @@
 
 #include "../lio/sensor_bag.h"
 #include "../lio/sim_fixture.h"
+#include "eval/evaluate.h"
+#include "io/bag_reader.h"
+#include "io/bag_writer.h"
+#include "io/trajectory.h"
 #include "lio/config.h"
 #include "test/common/run_command.h"
 
@@ -80,14 +84,31 @@ TEST(EalioRunZeroConfig, FlagsAreWrittenIntoConfigUsed) {
   fs::remove_all(out);
 }
 
-TEST(EalioRunZeroConfig, ABagWithoutAnImuIsRefused) {
+// The demo without its IMU topics runs the LiDAR alone, says so, and tracks.
+TEST(EalioRunZeroConfig, ABagWithoutAnImuRunsTheLidarAlone) {
+  const auto& seq = lio::testing::ShortDemoSequence();
   const std::string bag = TempDir("no_imu") + ".bag", out = TempDir("no_imu_out");
-  lio::testing::WriteSensorBag(bag, lio::testing::SensorBag());
-  const CommandResult r = RunTool("ealio_run", "--bag " + bag + " --out " + out);
-  EXPECT_EQ(r.exit_code, 2) << r.output;
+  {
+    io::BagReaderParams in;
+    in.lidar_topic = "/livox/lidar";
+    in.imu_topic.clear();
+    io::BagReader reader(seq.output.bag, in);
+    io::BagWriter writer(bag, io::BagCompression::kNone);
+    io::BagMessage msg;
+    while (reader.Next(&msg)) writer.WriteLivox("/livox/lidar", msg.scan, "livox_frame");
+  }
+  const CommandResult r =
+      RunTool("ealio_run", "--bag " + bag + " --out " + out + " --progress=false");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("running the LiDAR alone"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("input.imu_topic: none"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(out));
+  eval::EvalParams params;
+  params.compute_rpe = false;
+  EXPECT_LT(
+      eval::Evaluate(io::ReadTum(out + "/trajectory.tum"), seq.ground_truth, params).ape.trans.rmse,
+      0.10);
   fs::remove(bag);
+  fs::remove_all(out);
 }
 
 TEST(EalioRunZeroConfig, AMissingBagIsAnInputError) {

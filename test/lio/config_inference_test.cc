@@ -110,11 +110,21 @@ TEST(ConfigInference, TheLidarWithTheMostScansIsChosen) {
   EXPECT_EQ(r.config.input.lidar_format, io::LidarFormat::kPointCloud2);
 }
 
-TEST(ConfigInference, ABagWithoutAnImuIsRefusedNamingTheLidarOnlySwitch) {
+// Without an IMU topic the bag runs the LiDAR alone, said in a warning; an IMU asked for by
+// name that the bag lacks is refused.
+TEST(ConfigInference, ABagWithoutAnImuRunsTheLidarAlone) {
   SensorBag b;
-  const std::string error = ErrorOf(b, "no_imu");
-  EXPECT_NE(error.find("no sensor_msgs/Imu topic"), std::string::npos) << error;
-  EXPECT_NE(error.find("input.imu_topic: none"), std::string::npos) << error;
+  const ResolvedConfig r = Resolve(b, "no_imu");
+  EXPECT_TRUE(r.config.odometry.lidar_only.enabled);
+  EXPECT_TRUE(r.config.input.imu_topic.empty());
+  EXPECT_TRUE(r.config.odometry.T_imu_lidar.isApprox(Eigen::Isometry3d::Identity()));
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.back().find("running the LiDAR alone"), std::string::npos);
+  EXPECT_NE(r.yaml.find("imu_topic: none"), std::string::npos);
+  EXPECT_TRUE(ParseConfig(r.yaml, "back.yaml").odometry.lidar_only.enabled);
+  InferenceRequest named;
+  named.imu_topic = "/imu/data";
+  EXPECT_NE(ErrorOf(b, "no_imu_named", named).find("/imu/data"), std::string::npos);
 }
 
 TEST(ConfigInference, ABagWithoutALidarIsRefused) {
