@@ -128,15 +128,21 @@ TEST(Preintegration, RejectsBadInput) {
   EXPECT_THROW(pre.IntegrateSamples(samples, 0.0, 0.5), std::invalid_argument);
 }
 
-// The propagated covariance against the sample covariance of the residual-convention errors
-// [dp_nominal - dp_noisy, Log(dR_noisy^T dR_nominal), dv_nominal - dv_noisy, b_end - b_start]
-// over noisy re-integrations with white noise and bias random walks.
-TEST(Preintegration, CovarianceMatchesMonteCarlo) {
+// Noise large enough for a Monte Carlo run of 2,000 integrations to measure its covariance.
+ImuNoiseParams MonteCarloNoise() {
   ImuNoiseParams noise;
   noise.acc_noise = 0.05;
   noise.gyro_noise = 0.005;
   noise.acc_bias_walk = 0.05;
   noise.gyro_bias_walk = 0.005;
+  return noise;
+}
+
+// The propagated covariance against the sample covariance of the residual-convention errors
+// [dp_nominal - dp_noisy, Log(dR_noisy^T dR_nominal), dv_nominal - dv_noisy, b_end - b_start]
+// over noisy re-integrations with white noise and bias random walks.
+TEST(Preintegration, CovarianceMatchesMonteCarlo) {
+  const ImuNoiseParams noise = MonteCarloNoise();
   const double h = 0.01;
   const int steps = 50, runs = 2000;
   const auto truth = WavySamples(steps * h, 1.0 / h);
@@ -184,11 +190,7 @@ TEST(Preintegration, CovarianceMatchesMonteCarlo) {
 // A lower accelerometer noise along a direction of the start frame, turning with the body:
 // the model covariance agrees with Monte Carlo runs whose noise is shaped the same way.
 TEST(Preintegration, ShapedAccelerometerNoiseMatchesMonteCarlo) {
-  ImuNoiseParams noise;
-  noise.acc_noise = 0.05;
-  noise.gyro_noise = 0.005;
-  noise.acc_bias_walk = 0.05;
-  noise.gyro_bias_walk = 0.005;
+  const ImuNoiseParams noise = MonteCarloNoise();
   AccNoiseShape shape;
   shape.directions = {Vector3d(1, 1, 0).normalized()};
   shape.scale = 0.3;
