@@ -51,7 +51,7 @@ endif()
 
 # Tests that run the command-line tools need them built first.
 if(EALIO_BUILD_APPS)
-  foreach(_pair IN ITEMS "eval:ealio_eval" "eval:ealio_dead_reckon" "io:ealio_bag_info" "sim:ealio_sim" "sim:ealio_bag_info" "apps:ealio_run" "apps:ealio_map_eval" "apps:ealio_scan_degeneracy" "apps:ealio_sim" "apps:ealio_eval" "apps:ealio_dead_reckon" "apps:ealio_bag_info")
+  foreach(_pair IN ITEMS "eval:ealio_eval" "eval:ealio_dead_reckon" "sim:ealio_sim" "sim:ealio_bag_info" "apps:ealio_run" "apps:ealio_map_eval" "apps:ealio_scan_degeneracy" "apps:ealio_sim" "apps:ealio_eval" "apps:ealio_dead_reckon" "apps:ealio_bag_info")
     string(REPLACE ":" ";" _pair "${_pair}")
     list(GET _pair 0 _dir)
     list(GET _pair 1 _app)
