@@ -70,6 +70,9 @@ void CheckCloudLayout(const std::vector<std::uint8_t>& b, const std::string& wha
 
 template <typename M>
 M Deserialize(std::vector<std::uint8_t>& bytes, const std::string& what) {
+  // An empty vector's data() may be null, and ROS's stream advances it before it checks the
+  // length: undefined behaviour instead of its "buffer overrun" error.
+  if (bytes.empty()) throw IoError(IoErrorCode::kCorrupt, what + ": empty message");
   M msg;
   try {
     ros::serialization::IStream s(bytes.data(), static_cast<std::uint32_t>(bytes.size()));

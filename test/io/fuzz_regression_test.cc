@@ -11,6 +11,7 @@
 #include "io/bag_writer.h"
 #include "io/io_error.h"
 #include "io/livox_message.h"
+#include "io/message_decode.h"
 #include "io/point_cloud.h"
 #include "io_test_util.h"
 
@@ -51,6 +52,20 @@ RawCloud RingCloud(FieldType ring_type, double ring, float time = 0.01f) {
   }
   std::memcpy(c.data.data() + 16, &time, sizeof(time));
   return c;
+}
+
+// fuzz_bag_reader: an IMU message of no bytes reached ROS's stream with a null buffer, which
+// advances the null pointer before it checks the length (UBSan: pointer-overflow).
+TEST(FuzzRegression, AnEmptyMessageIsCorruptNotUndefined) {
+  std::vector<std::uint8_t> empty;
+  try {
+    DecodeImu(empty, 1.0, "topic /imu");
+    ADD_FAILURE() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.code(), IoErrorCode::kCorrupt);
+    EXPECT_NE(std::string(e.what()).find("empty message"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(DecodePose(empty, "topic /gt"), IoError);
 }
 
 // fuzz_pointcloud2: a ring of 3488 was cast to the point's one-byte line, which is undefined
