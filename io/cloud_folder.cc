@@ -19,12 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-bool IsKittiBin(const std::string& path) { return Lower(fs::path(path).extension()) == ".bin"; }
+bool IsKittiBin(const std::string& path) { return LowerExtension(path) == ".bin"; }
 
 // A KITTI velodyne scan: float32 x y z reflectance per point, nothing else in the file.
 std::vector<PcdPoint> ReadKittiBin(const std::string& path) {

@@ -185,15 +185,11 @@ std::vector<PcdPoint> ReadPly(const std::string& path) {
   return out;
 }
 
-namespace {
-
 std::string LowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext;
 }
-
-}  // namespace
 
 bool IsCloudFile(const std::string& path) {
   const std::string ext = LowerExtension(path);

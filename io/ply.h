@@ -16,6 +16,9 @@ namespace ealio::io {
 // (the body ends before the header's vertex count).
 std::vector<PcdPoint> ReadPly(const std::string& path);
 
+// The file name's extension in lower case, with its dot (".pcd"; "" without one).
+std::string LowerExtension(const std::string& path);
+
 // Whether `path` names a point-cloud file these readers take: .pcd or .ply (any case).
 bool IsCloudFile(const std::string& path);
 

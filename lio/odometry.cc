@@ -345,6 +345,16 @@ void CopySolveReport(const SolveReport& report, Estimate* e) {
   e->timings.marginalize = report.marginalize_ms;
 }
 
+// The scan's points, every `stride`-th (preprocess.point_stride), moved to its end time by
+// `motion` (the IMU's propagation, or the LiDAR-only constant velocity).
+template <typename Motion>
+std::vector<Eigen::Vector3d> UndistortedPoints(const LidarScan& scan, const Motion& motion,
+                                               int stride, const Eigen::Isometry3d& T_imu_lidar,
+                                               ThreadPool* pool) {
+  return stride > 1 ? UndistortScan(ThinScan(scan, stride), motion, T_imu_lidar, pool)
+                    : UndistortScan(scan, motion, T_imu_lidar, pool);
+}
+
 // The scan's points in the world frame at the state's pose.
 std::vector<Eigen::Vector3d> WorldPoints(const BodyScan& body, const NavState& state) {
   const Eigen::Matrix3d R = state.q_world_imu.toRotationMatrix();
@@ -371,10 +381,8 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
                             params_.zero_velocity)
                   .still;
   }
-  const int stride = params_.preprocess.point_stride;
-  const std::vector<Eigen::Vector3d> points =
-      stride > 1 ? UndistortScan(ThinScan(scan, stride), motion, params_.T_imu_lidar, pool_.get())
-                 : UndistortScan(scan, motion, params_.T_imu_lidar, pool_.get());
+  const std::vector<Eigen::Vector3d> points = UndistortedPoints(
+      scan, motion, params_.preprocess.point_stride, params_.T_imu_lidar, pool_.get());
   e.timings.undistort = MsSince(t0);
   const PreparedScan prepared = Prepare(scan.time_end, points, &e);
 
@@ -441,11 +449,8 @@ Estimate Odometry::ProcessLidarOnlyScan(const LidarScan& scan) {
   ReportDataProblems(scan, motion_model_.started() ? motion_model_.time() : scan.time_end,
                      &e.warnings);
   auto t0 = Clock::now();
-  const int stride = params_.preprocess.point_stride;
-  const std::vector<Eigen::Vector3d> points =
-      stride > 1
-          ? UndistortScan(ThinScan(scan, stride), motion_model_, params_.T_imu_lidar, pool_.get())
-          : UndistortScan(scan, motion_model_, params_.T_imu_lidar, pool_.get());
+  const std::vector<Eigen::Vector3d> points = UndistortedPoints(
+      scan, motion_model_, params_.preprocess.point_stride, params_.T_imu_lidar, pool_.get());
   e.timings.undistort = MsSince(t0);
   const PreparedScan prepared = Prepare(scan.time_end, points, &e);
 
