@@ -28,7 +28,6 @@ class CoarseAlignment {
              Eigen::Isometry3d* T_world_body) const;
   // The points the map took, in the world frame.
   void Insert(const std::vector<Eigen::Vector3d>& points_world) { map_.Insert(points_world); }
-  void Clear() { map_.Clear(); }
 
  private:
   static OdometryParams Coarse(const OdometryParams& params, double scale);
