@@ -18,7 +18,8 @@
 
 DEFINE_string(scene, "", "scene name (config/scenes/NAME.yaml) or path to a scene .yaml");
 DEFINE_string(trajectory, "", "trajectory of the scene (default: its first)");
-DEFINE_string(sensor, "avia", "avia | mid360 | vlp16 | avia+vlp16");
+DEFINE_string(sensor, "avia",
+              "avia | mid360 | vlp16 | avia+vlp16 (with --suite: replaces the entry's sensor)");
 DEFINE_double(duration, 60.0, "seconds, including the static start");
 DEFINE_uint64(seed, 1, "seed of the sensor noise and vibration");
 DEFINE_double(speed, 0.0, "cruise speed in m/s (0: the trajectory's)");
@@ -61,6 +62,8 @@ int Run() {
     }
     if (FLAGS_sequence.empty()) throw std::invalid_argument("--suite needs --sequence or --list");
     spec = ealio::sim::FindSequence(suite, FLAGS_sequence);
+    // The suite's scenes seen through another sensor: the same motion, seed and duration.
+    if (!gflags::GetCommandLineFlagInfoOrDie("sensor").is_default) spec.sensor = FLAGS_sensor;
   } else {
     if (FLAGS_scene.empty()) throw std::invalid_argument("give --scene NAME or --suite");
     spec.name = FLAGS_scene;
@@ -88,6 +91,8 @@ int Run() {
       stderr, "wrote %s (%llu scans, %llu points, %llu IMU samples), %s, %s\n", out.bag.c_str(),
       static_cast<unsigned long long>(out.scans), static_cast<unsigned long long>(out.points),
       static_cast<unsigned long long>(out.imu_samples), out.ground_truth.c_str(), out.meta.c_str());
+  for (const std::string& config : out.configs)
+    std::fprintf(stderr, "runs with %s\n", config.c_str());
   return 0;
 }
 

@@ -15,9 +15,11 @@ iG-LIO and EA-LIO papers do on BotanicGarden), and writes into the results folde
 
   bench/run_suite.py [--suite default] [--modes baseline,angle,full] [--repeat 5]
                      [--build build] [--cache ./ealio_suite_data] [--out ./ealio_suite_results]
-                     [--quick]
-                     [--all-repeats]
---quick runs the short demo sequence once per mode (the CI smoke).
+                     [--sensor avia|vlp16|mid360|avia+vlp16] [--quick] [--all-repeats]
+--quick runs the short demo sequence once per mode (the CI smoke). --sensor replaces every
+sequence's sensor (same scene, motion, seed and duration) and runs the shipped config that
+fits it (SENSOR_CONFIGS); the trajectory is then written in the config's ground-truth frame
+(ealio_run --frame gt), the frame of the simulated ground truth.
 ealio is deterministic, so once two runs of a mode give byte-identical trajectories the
 remaining repeats would too: they are counted, not run (results.json says how many ran), which
 keeps the whole suite at R = 5 within 30 minutes on 2 cores. --all-repeats runs every one; a
@@ -33,6 +35,10 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# The shipped config that runs each simulated rig unchanged (ealio_sim prints it, meta.yaml
+# records it): the BotanicGarden rigs carry the dataset's calibration and ground-truth frame.
+SENSOR_CONFIGS = {"avia": "sim_avia.yaml", "mid360": "mid360.yaml",
+                  "vlp16": "botanic_garden_vlp16.yaml", "avia+vlp16": "botanic_garden_avia.yaml"}
 
 
 def parse_args():
@@ -46,8 +52,11 @@ def parse_args():
                    help="runs per mode (two byte-identical runs stand for the rest)")
     p.add_argument("--build", default=os.path.join(ROOT, "build"),
                    help="the build folder holding apps/")
-    p.add_argument("--config", default=os.path.join(ROOT, "config", "sim_avia.yaml"),
-                   help="the config every run uses")
+    p.add_argument("--config", default="",
+                   help="the config every run uses (default: config/sim_avia.yaml, or the "
+                   "--sensor's)")
+    p.add_argument("--sensor", default="", choices=[""] + sorted(SENSOR_CONFIGS),
+                   help="every sequence through this sensor (empty: each sequence's own)")
     p.add_argument("--cache", default=os.path.join(os.getcwd(), "ealio_suite_data"),
                    help="generated sequences, reused by seed (in the current folder)")
     p.add_argument("--out", default=os.path.join(os.getcwd(), "ealio_suite_results"),
@@ -90,16 +99,19 @@ def app(args, name):
 
 
 def generate(args, name, seed, log):
-    folder = os.path.join(args.cache, "%s_seed%s" % (name, seed))
+    suffix = "_" + args.sensor.replace("+", "_") if args.sensor else ""
+    folder = os.path.join(args.cache, "%s_seed%s%s" % (name, seed, suffix))
     if not os.path.exists(os.path.join(folder, "meta.yaml")):
-        run([app(args, "ealio_sim"), "--suite", args.suite, "--sequence", name, "--out", folder],
-            log)
+        cmd = [app(args, "ealio_sim"), "--suite", args.suite, "--sequence", name, "--out", folder]
+        run(cmd + (["--sensor", args.sensor] if args.sensor else []), log)
     return folder
 
 
 def run_mode(args, data, run_dir, mode, log):
     cmd = [app(args, "ealio_run"), "--bag", os.path.join(data, "sequence.bag"),
            "--config", args.config, "--out", run_dir, "--mode", mode, "--progress=false"]
+    if args.sensor:
+        cmd.append("--frame=gt")
     if args.threads >= 0:
         cmd.append("--threads=%d" % args.threads)
     if args.pin >= 0:
@@ -209,6 +221,8 @@ def machine_line(args):
 
 def main():
     args = parse_args()
+    if not args.config:
+        args.config = os.path.join(ROOT, "config", SENSOR_CONFIGS[args.sensor or "avia"])
     os.makedirs(args.out, exist_ok=True)
     log = os.path.join(args.out, "run_suite.log")
     open(log, "w").close()
@@ -271,6 +285,9 @@ def write_outputs(args, results, seqs, modes, nondeterministic):
                                                      statistics.mean(r["mean"] for r in rs),
                                                      statistics.mean(r["max"] for r in rs)))
     machine = machine_line(args)
+    if args.sensor:
+        machine += ", every sequence through the %s with %s" % (args.sensor,
+                                                               os.path.basename(args.config))
     with open(os.path.join(args.out, "machine.txt"), "w") as f:
         f.write(machine + "\n")
     for rs in results.values():

@@ -4,7 +4,9 @@
 // The body frame, whose motion the trajectory defines and whose pose is the ground truth,
 // is the IMU that the LiDAR extrinsic refers to: the Avia's (and Mid-360's) built-in IMU
 // for the Livox sensors (published on /livox/imu, in g), the Xsens MTi-680G (/imu/data) for
-// a VLP-16 alone. With Avia + VLP-16 the body is the Avia's IMU.
+// a VLP-16 alone. With Avia + VLP-16 the body is the Avia's IMU. The ground truth is of the
+// body, except on the BotanicGarden rigs (avia+vlp16, vlp16), whose extrinsics are the
+// dataset's calibration and whose ground truth is, as the dataset's, of the VLP-16 frame.
 #pragma once
 
 #include <cstdint>
@@ -51,19 +53,32 @@ struct ImuMount {
 
 struct Rig {
   std::string body_frame;  // the IMU whose frame is the body: "livox_imu" or "xsens"
+  std::string gt_frame;    // the frame whose pose is the ground truth: the body or "velodyne"
+  Eigen::Isometry3d T_body_gt = Eigen::Isometry3d::Identity();
   std::vector<LidarMount> lidars;
   std::vector<ImuMount> imus;
 };
 
-// The rig of a sensor choice with BotanicGarden-like topics and extrinsics: Avia -> BMI088
-// R = I, t = [0.04165, 0.02326, -0.0284] m. Throws SimError for an unknown sensor.
+// The rig of a sensor choice with BotanicGarden's topics and extrinsics (Avia -> BMI088
+// R = I, t = [0.04165, 0.02326, -0.0284] m; avia+vlp16 and vlp16 the dataset's whole chain).
+// Throws SimError for an unknown sensor.
 Rig MakeRig(const std::string& sensor);
+
+// A LiDAR and an IMU of a rig that a shipped config runs unchanged: its topics, units,
+// extrinsics.imu_lidar and extrinsics.imu_gt are the rig's (a test holds the two together).
+struct ShippedPair {
+  int lidar = 0, imu = 0;  // indices into Rig::lidars and Rig::imus
+  std::string config;      // relative to the source tree: "config/botanic_garden_vlp16.yaml"
+};
+std::vector<ShippedPair> ShippedPairs(const Rig& rig);
 
 struct SequenceOutput {
   std::string bag;           // DIR/sequence.bag (rosbag2: DIR/sequence/ or DIR/sequence.mcap)
-  std::string ground_truth;  // DIR/ground_truth.tum, body (IMU) frame
+  std::string ground_truth;  // DIR/ground_truth.tum, T_world_gt (Rig::gt_frame)
   std::string meta;          // DIR/meta.yaml
   std::uint64_t scans = 0, points = 0, imu_samples = 0;
+  // The shipped configs that run this sequence unchanged, as "config/X.yaml (LiDAR + IMU)".
+  std::vector<std::string> configs;
 };
 
 // Generates the sequence into `out_dir` (created if missing). `progress(fraction)` is called

@@ -48,22 +48,21 @@ void WriteStops(std::ostream& f, const Trajectory& trajectory) {
   }
 }
 
-// The shipped config whose topics and extrinsic are this pair's, or "" when none is.
-std::string ShippedConfig(const LidarMount& lidar, const ImuMount& imu) {
-  if (imu.topic != "/livox/imu") return "";
-  if (lidar.model.name == "avia") return "config/sim_avia.yaml";
-  if (lidar.model.name == "mid360") return "config/mid360.yaml";
+// T_imu_lidar for every LiDAR and IMU of the rig, what a config's extrinsics.imu_lidar takes,
+// so nobody composes T_body_imu^-1 T_body_lidar by hand.
+std::string ConfigOf(const Rig& rig, const LidarMount& lidar, const ImuMount& imu) {
+  for (const ShippedPair& p : ShippedPairs(rig)) {
+    if (&rig.lidars[p.lidar] == &lidar && &rig.imus[p.imu] == &imu) return p.config;
+  }
   return "";
 }
 
-// T_imu_lidar for every LiDAR and IMU of the rig, what a config's extrinsics.imu_lidar takes,
-// so nobody composes T_body_imu^-1 T_body_lidar by hand.
 void WritePairs(std::ostream& f, const Rig& rig) {
   f << "pairs:                 # extrinsics.imu_lidar of a config for each LiDAR and IMU\n";
   for (const LidarMount& l : rig.lidars) {
     for (const ImuMount& im : rig.imus) {
       const Eigen::Isometry3d T = im.T_body_imu.inverse() * l.T_body_lidar;
-      const std::string config = ShippedConfig(l, im);
+      const std::string config = ConfigOf(rig, l, im);
       f << "  - {lidar: " << l.topic << ", imu: " << im.topic
         << ", T_imu_lidar: {t: " << Vec(T.translation())
         << ", q_xyzw: " << Quat(Eigen::Quaterniond(T.linear()))
@@ -77,12 +76,16 @@ void WriteMeta(const std::string& path, const SequenceSpec& spec, const SceneSpe
                const SequenceOutput& out) {
   std::ofstream f(path);
   f << std::setprecision(12);
-  f << "# Simulated sequence; poses in ground_truth.tum are T_world_body, body = " << rig.body_frame
-    << ".\nname: " << spec.name << "\nscene: " << scene.name << "\nscene_file: " << scene.file
-    << "\nscene_seed: " << scene.seed << "\ntrajectory: " << spec.trajectory
-    << "\nsensor: " << spec.sensor << "\nduration: " << spec.duration << "\nseed: " << spec.seed
+  f << "# Simulated sequence; poses in ground_truth.tum are T_world_gt, gt = " << rig.gt_frame
+    << " (the body is " << rig.body_frame << ").\nname: " << spec.name << "\nscene: " << scene.name
+    << "\nscene_file: " << scene.file << "\nscene_seed: " << scene.seed
+    << "\ntrajectory: " << spec.trajectory << "\nsensor: " << spec.sensor
+    << "\nduration: " << spec.duration << "\nseed: " << spec.seed
     << "\nnoise: " << (spec.noise ? "true" : "false") << "\ntime_offset: " << spec.time_offset
-    << "\nbody_frame: " << rig.body_frame << "\ngravity: [0, 0, -9.80665]\nlidars:\n";
+    << "\nbody_frame: " << rig.body_frame << "\nground_truth_frame: " << rig.gt_frame
+    << "\nT_body_gt: {t: " << Vec(rig.T_body_gt.translation())
+    << ", q_xyzw: " << Quat(Eigen::Quaterniond(rig.T_body_gt.linear()))
+    << "}\ngravity: [0, 0, -9.80665]\nlidars:\n";
   for (const LidarMount& l : rig.lidars) {
     f << "  - {model: " << l.model.name << ", topic: " << l.topic << ", frame_id: " << l.frame_id
       << ", rate: " << l.model.frame_rate << ", points_per_frame: " << PointsPerFrame(l.model)
@@ -204,7 +207,8 @@ SequenceOutput GenerateSequence(const SequenceSpec& spec_in, const std::string& 
     for (size_t i = 0; i < lidars.size(); ++i) consider(lidar_time(i), 2, i);
     if (kind < 0) break;
     if (kind == 0) {
-      const StampedPose p = ToStamped(trajectory.Pose(best), best + spec.time_offset);
+      const StampedPose p =
+          ToStamped(trajectory.Pose(best) * rig.T_body_gt, best + spec.time_offset);
       bag.WritePose("/gt_poses", p, "world");
       tum.Append(p);
       ++gt_k;
@@ -234,6 +238,10 @@ SequenceOutput GenerateSequence(const SequenceSpec& spec_in, const std::string& 
     }
   }
   bag.Close();
+  for (const ShippedPair& p : ShippedPairs(rig)) {
+    out.configs.push_back(p.config + " (" + rig.lidars[p.lidar].topic + " + " +
+                          rig.imus[p.imu].topic + ")");
+  }
   WriteMeta(out.meta, spec, scene, rig, imus, trajectory, out);
   if (progress) progress(1.0);
   return out;

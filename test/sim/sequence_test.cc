@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "io/bag_reader.h"
+#include "io/trajectory.h"
+#include "sim/random.h"
 #include "sim/scene_loader.h"
 #include "sim/sequence.h"
 #include "sim/suite.h"
+#include "sim/trajectory.h"
 
 namespace ealio::sim {
 namespace {
@@ -60,16 +63,43 @@ TEST(Sequence, MetaGivesEveryPairsExtrinsic) {
   spec.duration = 0.5;
   const std::string meta = ReadAll(GenerateSequence(spec, TempDir("pairs"), ConfigDir()).meta);
   EXPECT_NE(meta.find("  - {lidar: /livox/lidar, imu: /livox/imu, T_imu_lidar: {t: [0.04165, "
-                      "0.02326, -0.0284], q_xyzw: [0, 0, 0, 1]}, config: config/sim_avia.yaml}"),
+                      "0.02326, -0.0284], q_xyzw: [0, 0, 0, 1]}, config: "
+                      "config/botanic_garden_avia.yaml}"),
             std::string::npos)
       << meta;
-  // The VLP-16 above the Xsens (0.45 m), and the Xsens 0.10 m behind and 0.15 m below the Avia.
-  EXPECT_NE(meta.find("{lidar: /velodyne_points, imu: /imu/data, T_imu_lidar: {t: [0, 0, 0.45]"),
+  // BotanicGarden's T_xsens_vlp16, and its ground truth of the VLP-16 frame.
+  EXPECT_NE(meta.find("{lidar: /velodyne_points, imu: /imu/data, T_imu_lidar: {t: [0.058487, "
+                      "0.008404, 0.168916]"),
             std::string::npos)
       << meta;
-  EXPECT_NE(meta.find("{lidar: /velodyne_points, imu: /livox/imu, T_imu_lidar: {t: [-0.1, 0, 0.3]"),
+  EXPECT_NE(meta.find("config: config/botanic_garden_vlp16.yaml}"), std::string::npos) << meta;
+  EXPECT_NE(meta.find("ground_truth_frame: velodyne\nT_body_gt: {t: [-0.035251, 0.029258, "
+                      "0.148908]"),
             std::string::npos)
       << meta;
+}
+
+// The ground truth is of the rig's gt frame: the body on the Livox rigs, the VLP-16 on
+// BotanicGarden's, exactly T_world_body * T_body_gt.
+TEST(Sequence, GroundTruthIsOfTheRigsGroundTruthFrame) {
+  for (const char* sensor : {"avia", "vlp16"}) {
+    SequenceSpec spec = ShortDemo(5);
+    spec.sensor = sensor;
+    spec.duration = 0.3;
+    const SequenceOutput out = GenerateSequence(spec, TempDir(sensor), ConfigDir());
+    const Rig rig = MakeRig(sensor);
+    const SceneSpec scene = LoadSceneFile(ResolveSceneFile(spec.scene, ConfigDir()));
+    const std::string name =
+        spec.trajectory.empty() ? scene.trajectories.begin()->first : spec.trajectory;
+    const Trajectory trajectory(scene.trajectories.at(name), scene.terrain,
+                                MixBits(spec.seed * 7 + 1));
+    const std::vector<StampedPose> gt = io::ReadTum(out.ground_truth);
+    ASSERT_FALSE(gt.empty());
+    const StampedPose& last = gt.back();
+    const Eigen::Isometry3d T = trajectory.Pose(last.time - spec.time_offset) * rig.T_body_gt;
+    EXPECT_LT((T.translation() - last.p).norm(), 1e-6) << sensor;
+    EXPECT_LT(Eigen::Quaterniond(T.linear()).angularDistance(last.q), 1e-6) << sensor;
+  }
 }
 
 TEST(Sequence, BagReadsBackWithBotanicGardenTopics) {
