@@ -88,6 +88,17 @@ int Run() {
       stderr, "wrote %s (%llu scans, %llu points, %llu IMU samples), %s, %s\n", out.bag.c_str(),
       static_cast<unsigned long long>(out.scans), static_cast<unsigned long long>(out.points),
       static_cast<unsigned long long>(out.imu_samples), out.ground_truth.c_str(), out.meta.c_str());
+  const ealio::sim::MotionMaxima& m = out.motion;
+  const ealio::sim::PlatformLimits& l = out.limits;
+  std::fprintf(stderr,
+               "motion (%s, limit in brackets): speed %.2f (%.2f) m/s, yaw rate %.2f (%.2f) "
+               "rad/s, yaw acceleration %.2f (%.2f) rad/s^2, lateral %.2f (%.2f) and "
+               "longitudinal %.2f (%.2f) m/s^2, jerk %.2f (%.2f) m/s^3, turn radius >= %.2f "
+               "(%.2f) m; slowed for %d turns\n",
+               out.style.c_str(), m.speed, l.speed, m.yaw_rate, l.yaw_rate, m.yaw_acceleration,
+               l.yaw_acceleration, m.lateral_acceleration, l.lateral_acceleration,
+               m.longitudinal_acceleration, l.longitudinal_acceleration, m.jerk, l.jerk,
+               m.min_turn_radius, l.min_turn_radius, out.slowed_turns);
   return 0;
 }
 

@@ -23,7 +23,8 @@ constexpr double kGlW[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704
 // into a 2 m U-turn swings 5 m wide, through a tunnel wall). Knots at most kMaxKnotSpacing
 // apart keep neighbouring chords comparable, so the path stays near the polyline the scene
 // author drew.
-std::vector<Eigen::Vector2d> PathSpline::Knots(const std::vector<Eigen::Vector2d>& waypoints) {
+std::vector<Eigen::Vector2d> PathSpline::Knots(const std::vector<Eigen::Vector2d>& waypoints,
+                                               std::vector<int>* owners) {
   const int n = static_cast<int>(waypoints.size());
   if (n < 3) throw SimError("trajectory: a closed path needs at least 3 waypoints");
   std::vector<Eigen::Vector2d> knots;
@@ -34,13 +35,16 @@ std::vector<Eigen::Vector2d> PathSpline::Knots(const std::vector<Eigen::Vector2d
                      std::to_string((k + 1) % n) + " coincide");
     }
     const int pieces = static_cast<int>(std::ceil((b - a).norm() / kMaxKnotSpacing));
-    for (int i = 0; i < pieces; ++i) knots.push_back(a + (b - a) * (double(i) / pieces));
+    for (int i = 0; i < pieces; ++i) {
+      knots.push_back(a + (b - a) * (double(i) / pieces));
+      owners->push_back(k);
+    }
   }
   return knots;
 }
 
 PathSpline::PathSpline(const std::vector<Eigen::Vector2d>& waypoint_list) {
-  const std::vector<Eigen::Vector2d> waypoints = Knots(waypoint_list);
+  const std::vector<Eigen::Vector2d> waypoints = Knots(waypoint_list, &owner_);
   const int n = static_cast<int>(waypoints.size());
   std::vector<double> h(n);
   for (int k = 0; k < n; ++k) h[k] = (waypoints[(k + 1) % n] - waypoints[k]).norm();
@@ -77,6 +81,8 @@ PathSpline::PathSpline(const std::vector<Eigen::Vector2d>& waypoint_list) {
     }
   }
   total_length_ = table_.back();
+  waypoint_s_.assign(waypoint_list.size(), 0.0);
+  for (int k = n - 1; k >= 0; --k) waypoint_s_[owner_[k]] = table_[k * kSub];
 }
 
 Eigen::Vector2d PathSpline::Derivative(int k, double tau) const {
@@ -109,6 +115,55 @@ void PathSpline::Locate(double s, int* k, double* tau) const {
     t -= (ArcLength(*k, a, t) - remaining) / Derivative(*k, t).norm();
   }
   *tau = std::clamp(t, a, b);
+}
+
+// kappa = (S' x S'') / |S'|^3 in the spline's parameter; d kappa / ds = (d kappa / dtau) / |S'|.
+double PathSpline::CurvatureAt(int k, double tau, double* dcurvature_ds) const {
+  const Segment& g = segments_[k];
+  const Eigen::Vector2d d1 = Derivative(k, tau), d2 = 2.0 * g.c + 6.0 * tau * g.d, d3 = 6.0 * g.d;
+  auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+  };
+  const double speed = d1.norm(), speed3 = speed * speed * speed;
+  const double kappa = cross(d1, d2) / speed3;
+  if (dcurvature_ds) {
+    const double dkappa_dtau =
+        cross(d1, d3) / speed3 - 3.0 * cross(d1, d2) * d1.dot(d2) / (speed3 * speed * speed);
+    *dcurvature_ds = dkappa_dtau / speed;
+  }
+  return kappa;
+}
+
+double PathSpline::Curvature(double s, double* dcurvature_ds) const {
+  int k;
+  double tau;
+  Locate(s, &k, &tau);
+  return CurvatureAt(k, tau, dcurvature_ds);
+}
+
+std::vector<PathSpline::Sample> PathSpline::Samples(int per_piece) const {
+  std::vector<Sample> out;
+  for (size_t k = 0; k < segments_.size(); ++k) {
+    const double h = segments_[k].h;
+    for (int q = 0; q < kSub; ++q) {
+      const double a = h * q / kSub, b = h * (q + 1) / kSub;
+      for (int i = 0; i < per_piece; ++i) {
+        const double tau = a + (b - a) * i / per_piece;
+        Sample sample;
+        sample.s = table_[k * kSub + q] + ArcLength(static_cast<int>(k), a, tau);
+        sample.curvature = CurvatureAt(static_cast<int>(k), tau, &sample.dcurvature);
+        out.push_back(sample);
+      }
+    }
+  }
+  return out;
+}
+
+int PathSpline::WaypointBefore(double s) const {
+  int k;
+  double tau;
+  Locate(s, &k, &tau);
+  return owner_[k];
 }
 
 void PathSpline::Evaluate(double s, Eigen::Vector2d* p, Eigen::Vector2d* tangent) const {

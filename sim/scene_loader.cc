@@ -212,11 +212,11 @@ TrajectoryParams ReadTrajectory(const YamlReader& r) {
   return t;
 }
 
-// A trajectory with stops is built once here, so that a stop the path cannot hold (past
-// its end, overlapping another) is an error naming this file and trajectory, not a failure
-// later in a run.
-void CheckStops(const YamlReader& r, const TrajectoryParams& t, const TerrainParams& terrain) {
-  if (t.stops.empty()) return;
+// Every trajectory is built once here, so that a path the platform cannot drive (a turn
+// tighter than its minimum radius) or a stop the path cannot hold (past its end,
+// overlapping another) is an error naming this file and trajectory, not a failure later in
+// a run.
+void CheckDrivable(const YamlReader& r, const TrajectoryParams& t, const TerrainParams& terrain) {
   try {
     const Trajectory check(t, terrain, 1);
   } catch (const SimError& e) {
@@ -243,7 +243,7 @@ SceneSpec LoadSceneFile(const std::string& file) {
   const YamlReader trajectories = root["trajectories"];
   for (const std::string& name : trajectories.Keys()) {
     spec.trajectories[name] = ReadTrajectory(trajectories[name]);
-    CheckStops(trajectories[name], spec.trajectories[name], spec.terrain);
+    CheckDrivable(trajectories[name], spec.trajectories[name], spec.terrain);
   }
   if (spec.trajectories.empty()) root.Fail("trajectories", "needs at least one trajectory");
   try {

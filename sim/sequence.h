@@ -17,6 +17,7 @@
 #include "io/bag_writer.h"
 #include "sim/imu_model.h"
 #include "sim/lidar_model.h"
+#include "sim/platform_limits.h"
 
 namespace ealio::sim {
 
@@ -64,6 +65,10 @@ struct SequenceOutput {
   std::string ground_truth;  // DIR/ground_truth.tum, body (IMU) frame
   std::string meta;          // DIR/meta.yaml
   std::uint64_t scans = 0, points = 0, imu_samples = 0;
+  MotionMaxima motion;    // what the ground truth reaches, also in meta.yaml
+  PlatformLimits limits;  // what it was held to
+  std::string style;      // wheeled | handheld
+  int slowed_turns = 0;   // how often the platform slowed for a turn
 };
 
 // Generates the sequence into `out_dir` (created if missing). `progress(fraction)` is called

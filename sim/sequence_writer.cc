@@ -1,4 +1,5 @@
 // GenerateSequence: the only file of sim/ that writes output (bag, TUM, meta.yaml).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -46,6 +47,26 @@ void WriteStops(std::ostream& f, const Trajectory& trajectory) {
       << ", decel_begin: " << w.decel_begin << ", rest_begin: " << w.rest_begin
       << ", rest_end: " << w.rest_end << ", accel_end: " << w.accel_end << "}\n";
   }
+}
+
+// The driven maxima over the sequence beside the limits they were held to (see
+// sim/platform_limits.h for which apply to the total motion and which to the driven one).
+void WriteMotion(std::ostream& f, const SequenceOutput& out) {
+  const MotionMaxima& m = out.motion;
+  const PlatformLimits& l = out.limits;
+  f << "motion:                # maxima over the sequence, and the platform's limits\n"
+    << "  style: " << out.style << "\n  slowed_turns: " << out.slowed_turns
+    << "\n  max_speed: " << m.speed << "\n  max_yaw_rate: " << m.yaw_rate
+    << "\n  max_yaw_acceleration: " << m.yaw_acceleration
+    << "\n  max_lateral_acceleration: " << m.lateral_acceleration
+    << "\n  max_longitudinal_acceleration: " << m.longitudinal_acceleration
+    << "\n  max_horizontal_acceleration: " << m.horizontal_acceleration
+    << "\n  max_jerk: " << m.jerk << "\n  min_turn_radius: " << m.min_turn_radius
+    << "\n  limits: {speed: " << l.speed << ", yaw_rate: " << l.yaw_rate
+    << ", yaw_acceleration: " << l.yaw_acceleration
+    << ", lateral_acceleration: " << l.lateral_acceleration
+    << ", longitudinal_acceleration: " << l.longitudinal_acceleration << ", jerk: " << l.jerk
+    << ", min_turn_radius: " << l.min_turn_radius << "}\n";
 }
 
 // The shipped config whose topics and extrinsic are this pair's, or "" when none is.
@@ -111,6 +132,7 @@ void WriteMeta(const std::string& path, const SequenceSpec& spec, const SceneSpe
   f << "scans: " << out.scans << "\npoints: " << out.points << "\nimu_samples: " << out.imu_samples
     << "\n";
   WriteStops(f, trajectory);
+  WriteMotion(f, out);
   if (!f) throw SimError(path + ": cannot write");
 }
 
@@ -134,6 +156,19 @@ StampedPose ToStamped(const Eigen::Isometry3d& T, double time) {
   return p;
 }
 
+// The sequence may change the speed or the style, so the trajectory is checked again, and
+// its errors name the scene file and the trajectory as the loader's do.
+Trajectory BuildTrajectory(const TrajectoryParams& tp, const SceneSpec& scene,
+                           const SequenceSpec& spec) {
+  try {
+    return Trajectory(tp, scene.terrain, MixBits(spec.seed * 7 + 1));
+  } catch (const SimError& e) {
+    const std::string prefix = "trajectory: ", what = e.what();
+    throw SimError(scene.file + ": trajectories." + spec.trajectory + ": " +
+                   (what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what));
+  }
+}
+
 }  // namespace
 
 SequenceOutput GenerateSequence(const SequenceSpec& spec_in, const std::string& out_dir,
@@ -154,8 +189,9 @@ SequenceOutput GenerateSequence(const SequenceSpec& spec_in, const std::string& 
   if (!spec.style.empty() && spec.style != "handheld" && spec.style != "wheeled") {
     throw SimError("sequence " + spec.name + ": style must be wheeled or handheld");
   }
+  tp.horizon = std::max(tp.horizon, spec.duration);
   const Rig rig = MakeRig(spec.sensor);
-  const Trajectory trajectory(tp, scene.terrain, MixBits(spec.seed * 7 + 1));
+  const Trajectory trajectory = BuildTrajectory(tp, scene, spec);
 
   std::vector<ImuSimulator> imus;
   for (size_t i = 0; i < rig.imus.size(); ++i) {
@@ -234,6 +270,10 @@ SequenceOutput GenerateSequence(const SequenceSpec& spec_in, const std::string& 
     }
   }
   bag.Close();
+  out.motion = MeasureMotion(trajectory, t_end);
+  out.limits = trajectory.limits();
+  out.style = StyleName(tp.style);
+  out.slowed_turns = trajectory.SlowedTurns(t_end);
   WriteMeta(out.meta, spec, scene, rig, imus, trajectory, out);
   if (progress) progress(1.0);
   return out;

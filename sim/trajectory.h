@@ -1,23 +1,23 @@
 // The ground-truth motion of the body (IMU) frame of a wheeled robot, or of a handheld rig:
 // a closed C2 path in the plane driven with a smooth speed profile after a static start and
-// through optional stops,
+// through optional stops, slowing for turns the platform could not take at speed,
 // height and attitude following the smooth terrain, plus seeded vibration (wheeled) or
 // sway and bob (handheld). Written once on a templated scalar: Pose() evaluates it in
 // doubles for the LiDAR rays, Kinematics() with jets for exact IMU measurements.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "sim/path_spline.h"
+#include "sim/platform_limits.h"
 #include "sim/terrain.h"
 
 namespace ealio::sim {
-
-enum class MotionStyle { kWheeled, kHandheld };
 
 // A pause on the way: the platform slows to rest at `at`, stays exactly still for
 // `duration` and speeds up again, each ramp the start's smootherstep over accel_duration.
@@ -46,6 +46,8 @@ struct TrajectoryParams {
   double sway_angle = 8.0;          // deg, amplitude of the handheld rotations
   double bob_height = 0.03;         // m, amplitude of the handheld walking bob
   std::vector<StopParams> stops;    // in path order; none: the plain speed profile
+  double horizon = 3600.0;          // s from the start over which turns are slowed for; beyond it
+                                    // the speed profile runs on unslowed
 };
 
 // The state of the body frame at one time, with exact derivatives.
@@ -59,10 +61,21 @@ struct Kinematics {
   Eigen::Vector3d alpha_body = Eigen::Vector3d::Zero();  // its time derivative, body frame
 };
 
+// The driven motion at one time: the path at the speed profile, without vibration or sway.
+struct DrivenState {
+  double distance = 0.0, speed = 0.0;
+  double acceleration = 0.0, jerk = 0.0;  // along the path
+  double curvature = 0.0;                 // 1/m, of the path, positive to the left
+  double yaw_rate = 0.0, yaw_acceleration = 0.0, lateral_acceleration = 0.0;
+};
+
 class Trajectory {
  public:
   // Throws SimError on invalid parameters (a stop past the path's end, during the start's
-  // ramp, or overlapping the previous stop's ramps); `seed` draws the vibration phases.
+  // ramp, or overlapping the previous stop's ramps) and on a path the platform cannot drive
+  // (a turn tighter than its minimum radius, a cruise speed above its top speed); `seed`
+  // draws the vibration phases. Where the profile's speed would break a limit of
+  // LimitsFor(style) on a turn, the platform slows for it (see PlanTurns).
   Trajectory(const TrajectoryParams& params, const TerrainParams& terrain, std::uint64_t seed);
 
   // T_world_body at time t (seconds from the start of the sequence).
@@ -74,6 +87,11 @@ class Trajectory {
   double path_length() const { return path_.length(); }
   // When each stop of params().stops slows, rests and is back to the speed profile.
   std::vector<StopWindow> StopWindows() const;
+  DrivenState Driven(double t) const;
+  const PlatformLimits& limits() const { return limits_; }
+  double min_turn_radius() const { return min_turn_radius_; }
+  // How many times the platform begins to slow for a turn before `until` (s).
+  int SlowedTurns(double until) const;
 
  private:
   struct Wave {
@@ -84,6 +102,27 @@ class Trajectory {
   struct StopPlan {
     double tau, begin, duration;
   };
+  // A stretch of the profile's clock that runs slow, at 1 / (1 + c) of its rate between b0
+  // and b1 (so the platform drives at that fraction of the profile's speed), the rate
+  // easing down from a and back by e with the start's smootherstep.
+  struct TurnZone {
+    double a, b0, b1, e, c;
+    double speed;  // the profile's fastest over [b0, b1]
+    double delay;  // the time the zones before this one added
+  };
+  double YawDisturbanceBound() const;
+  void CheckTurnRadius(const std::vector<PathSpline::Sample>& samples);
+  void PlanTurns(const std::vector<PathSpline::Sample>& samples, double ramp_scale);
+  void AddZone(TurnZone zone, double ramp_scale);
+  bool TurnsKeepLimits() const;
+  double RampLength(double c, double speed, double ramp_scale) const;
+  // The clock with the turns' slowing (u) from the profile's (tau), and back: inside a
+  // zone `zone` is set, outside it tau = u - *offset.
+  double UOfTau(double tau) const;
+  double TauOfU(double u, const TurnZone** zone, double* offset) const;
+  template <typename T>
+  void TurnWarpT(const T& u, T* tau, T* rate) const;
+  DrivenState DrivenFrom(const std::function<Jet2(double)>& distance, double t) const;
   void PlanStops();
   double ProfileTimeAt(double driven) const;  // when the stop-free profile has driven this
   template <typename T>
@@ -108,6 +147,10 @@ class Trajectory {
   PathSpline path_;
   std::vector<Wave> wave_z_, wave_yaw_, wave_pitch_, wave_roll_;
   std::vector<StopPlan> stop_plans_;
+  PlatformLimits limits_;
+  double min_turn_radius_ = 0.0;
+  double yaw_budget_ = 0.0;  // of the path: the yaw-rate limit less the sway's share
+  std::vector<TurnZone> zones_;
 };
 
 }  // namespace ealio::sim

@@ -44,7 +44,7 @@ sequences:
     seed: 12
     why: Partial degeneracy; in a 100 m corridor between plain walls only thin posts every 5 m and three side openings constrain translation along the axis.
     stretches:
-      - {from: 15.74, to: 127.59, kind: sparse}
+      - {from: 15.78, to: 127.63, kind: sparse}
   - name: meadow_recross
     difficulty: 5
     scene: meadow_eight

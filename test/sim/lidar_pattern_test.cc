@@ -90,11 +90,12 @@ TEST(LidarSimulator, EachRayCastFromThePoseAtItsTime) {
   scene.AddBox({15, 0, 0}, {1, 200, 200}, 0.0, {0.8, 1.0});  // wall face at x = 14.5
   scene.Build();
   TrajectoryParams tp;
-  tp.waypoints = {{-400, -1}, {0, -1}, {400, -1}, {405, 0}, {400, 1}, {0, 1}, {-400, 1}};
+  tp.waypoints = {{-400, -3}, {0, -3}, {400, -3}, {406, -2}, {408, 0},  {406, 2},
+                  {400, 3},   {0, 3},  {-400, 3}, {-406, 2}, {-408, 0}, {-406, -2}};
   tp.start_distance = 395.0;  // on the leg heading +x, towards the wall
-  tp.cruise_speed = 3.0;
+  tp.cruise_speed = 2.0;      // the wheeled platform's top speed, reached as fast as it may
   tp.static_duration = 2.0;
-  tp.accel_duration = 1.0;
+  tp.accel_duration = 1.5;
   tp.speed_variation = 0.0;
   const Trajectory traj(tp, TerrainParams(), 1);
   LidarModelParams m = AviaModel();
@@ -112,7 +113,7 @@ TEST(LidarSimulator, EachRayCastFromThePoseAtItsTime) {
     worst_start = std::max(worst_start, std::abs((T_start * q).x() - 14.5));
   }
   EXPECT_LT(worst_own, 1e-4);    // float storage of the point
-  EXPECT_GT(worst_start, 0.25);  // ~3 m/s * 0.1 s
+  EXPECT_GT(worst_start, 0.15);  // ~2 m/s * 0.1 s
 }
 
 }  // namespace
