@@ -24,3 +24,9 @@ endforeach()
 add_executable(ealio_long_run long_run.cc)
 target_link_libraries(ealio_long_run PRIVATE ealio::lio ealio::sim gflags)
 ealio_set_target_properties(ealio_long_run)
+
+# Not a Google Benchmark: the LiDAR registration's bias at the true poses of a simulated
+# sequence (docs/results.md, "The VLP-16 in the trees").
+add_executable(ealio_registration_bias registration_bias.cc)
+target_link_libraries(ealio_registration_bias PRIVATE ealio::lio gflags)
+ealio_set_target_properties(ealio_registration_bias)

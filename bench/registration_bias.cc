@@ -1,0 +1,173 @@
+// ealio_registration_bias: how far the LiDAR registration moves a scan that starts at its true
+// pose, against a map laid at the true poses. On consistent simulated data an unbiased
+// registration stays there; a mean offset that is not zero is a bias of the matching itself
+// (the scene's or the sensor's pattern), which odometry integrates into drift.
+//
+//   ealio_registration_bias --sequence DIR --config C [--mode baseline] [--window 10]
+//                           [--start 60] [--every 15]
+//
+// DIR is a simulated sequence (sequence.bag, ground_truth.tum in the config's imu_gt frame).
+// Every scan is motion-corrected with the ground truth. Scan k (from --start, every --every)
+// is registered from its true pose (SlidingWindowEstimator::RegisterAt, the LiDAR alone)
+// against a map of the --window scans before it at their true poses; the offset of the
+// result is printed per scan (rotation vector in deg and translation in m, both in the IMU
+// frame) with the mean and standard deviation over the scans.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gflags/gflags.h>
+
+#include "apps/flags.h"
+#include "core/so3.h"
+#include "io/bag_reader.h"
+#include "io/trajectory.h"
+#include "lio/config.h"
+#include "lio/scan_preparation.h"
+#include "lio/sliding_window.h"
+#include "mapping/voxel_map.h"
+
+DEFINE_string(sequence, "", "simulated sequence folder (sequence.bag, ground_truth.tum)");
+DEFINE_string(config, "", "odometry configuration of the sequence's rig");
+DEFINE_string(mode, "baseline", "baseline, angle or full: the residuals the registration uses");
+DEFINE_int32(window, 10, "scans before each measured one whose points make its map");
+DEFINE_int32(start, 60, "first scan measured");
+DEFINE_int32(every, 15, "scans between two measured ones");
+
+namespace {
+
+namespace io = ealio::io;
+namespace lio = ealio::lio;
+using ealio::StampedPose;
+
+// The ground truth at time t, interpolated (linear position, slerp attitude).
+class TruthTrack {
+ public:
+  explicit TruthTrack(std::vector<StampedPose> poses) : poses_(std::move(poses)) {
+    if (poses_.size() < 2) throw std::runtime_error("the ground truth has fewer than 2 poses");
+  }
+
+  Eigen::Isometry3d At(double t) const {
+    while (k_ + 2 < poses_.size() && poses_[k_ + 1].time <= t) ++k_;
+    while (k_ > 0 && poses_[k_].time > t) --k_;
+    const StampedPose& a = poses_[k_];
+    const StampedPose& b = poses_[k_ + 1];
+    const double u = std::clamp((t - a.time) / (b.time - a.time), 0.0, 1.0);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = a.q.slerp(u, b.q).normalized().toRotationMatrix();
+    T.translation() = a.p + u * (b.p - a.p);
+    return T;
+  }
+
+ private:
+  std::vector<StampedPose> poses_;
+  mutable std::size_t k_ = 0;  // the last interval used: scans come in time order
+};
+
+// The scan's points moved to the LiDAR frame at its end by the true motion.
+std::vector<Eigen::Vector3d> CorrectedPoints(const ealio::LidarScan& scan, const TruthTrack& truth,
+                                             const Eigen::Isometry3d& T_gt_lidar) {
+  const Eigen::Isometry3d T_end_inv = (truth.At(scan.time_end) * T_gt_lidar).inverse();
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(scan.points.size());
+  for (const ealio::LidarPoint& p : scan.points) {
+    const Eigen::Isometry3d T = T_end_inv * truth.At(p.time) * T_gt_lidar;
+    out.push_back(T * p.p_lidar.cast<double>());
+  }
+  return out;
+}
+
+struct Offsets {
+  std::vector<Eigen::Matrix<double, 6, 1>> rows;  // rotation (deg), translation (m)
+
+  void Print() const {
+    Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero(), var = mean;
+    for (const auto& r : rows) mean += r;
+    mean /= static_cast<double>(rows.size());
+    for (const auto& r : rows) var += (r - mean).cwiseAbs2();
+    var /= static_cast<double>(std::max<std::size_t>(rows.size() - 1, 1));
+    const Eigen::Matrix<double, 6, 1> sd = var.cwiseSqrt();
+    std::printf(
+        "mean over %zu scans: rotation %+.4f %+.4f %+.4f deg, translation %+.4f %+.4f "
+        "%+.4f m\n",
+        rows.size(), mean(0), mean(1), mean(2), mean(3), mean(4), mean(5));
+    std::printf("standard deviation:  rotation %.4f %.4f %.4f deg, translation %.4f %.4f %.4f m\n",
+                sd(0), sd(1), sd(2), sd(3), sd(4), sd(5));
+  }
+};
+
+int Run() {
+  if (FLAGS_sequence.empty() || FLAGS_config.empty()) {
+    throw std::invalid_argument("--sequence and --config are required");
+  }
+  if (FLAGS_window < 1 || FLAGS_every < 1 || FLAGS_start < FLAGS_window) {
+    throw std::invalid_argument("--window and --every must be >= 1, --start >= --window");
+  }
+  lio::Config config = lio::LoadConfig(FLAGS_config);
+  lio::ApplyMode(lio::ParseMode(FLAGS_mode), &config.odometry);
+  const Eigen::Isometry3d& T_imu_lidar = config.odometry.T_imu_lidar;
+  const Eigen::Isometry3d T_gt_lidar = config.T_imu_gt.inverse() * T_imu_lidar;
+  const TruthTrack truth(io::ReadTum(FLAGS_sequence + "/ground_truth.tum"));
+  const lio::ScanPreparation prep(config.odometry.preprocess, config.odometry.normals, T_imu_lidar);
+  const lio::SlidingWindowEstimator estimator(config.odometry);
+  const bool normals = config.odometry.estimator.mode != lio::Mode::kBaseline;
+
+  io::BagReaderParams input = config.input;
+  input.imu_topic.clear();
+  input.gt_topic.clear();
+  io::BagReader reader(FLAGS_sequence + "/sequence.bag", input);
+  std::deque<std::vector<Eigen::Vector3d>> recent;  // the last scans' points, world frame
+  Offsets offsets;
+  io::BagMessage msg;
+  for (int k = 0; reader.Next(&msg);) {
+    if (msg.kind != io::BagMessageKind::kLidar) continue;
+    const lio::PreparedScan scan =
+        prep.Prepare(msg.scan.time_end, CorrectedPoints(msg.scan, truth, T_gt_lidar), normals);
+    const Eigen::Isometry3d T_true =
+        truth.At(msg.scan.time_end) * T_gt_lidar * T_imu_lidar.inverse();
+    if (k >= FLAGS_start && (k - FLAGS_start) % FLAGS_every == 0) {
+      ealio::mapping::VoxelMap map(config.odometry.map);
+      for (const auto& points : recent) map.Insert(points);
+      Eigen::Isometry3d T = T_true;
+      const lio::SolveReport r = estimator.RegisterAt(scan.body, map, 10, &T);
+      const Eigen::Isometry3d D = T_true.inverse() * T;
+      Eigen::Matrix<double, 6, 1> row;
+      row << ealio::so3::Log(Eigen::Matrix3d(D.linear())) * 180.0 / M_PI, D.translation();
+      std::printf(
+          "scan %5d: %5d point-to-plane, %5d GICP: rotation %+.4f %+.4f %+.4f deg, "
+          "translation %+.4f %+.4f %+.4f m\n",
+          k, r.point_to_plane, r.gicp, row(0), row(1), row(2), row(3), row(4), row(5));
+      if (r.lidar_used) offsets.rows.push_back(row);
+    }
+    std::vector<Eigen::Vector3d> world;
+    world.reserve(scan.map_points.size());
+    for (const Eigen::Vector3d& p : scan.map_points) world.push_back(T_true * p);
+    recent.push_back(std::move(world));
+    if (static_cast<int>(recent.size()) > FLAGS_window) recent.pop_front();
+    ++k;
+  }
+  if (offsets.rows.empty()) throw std::runtime_error("no scan was registered");
+  offsets.Print();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ealio::apps::ParseFlags(&argc, &argv,
+                          "the registration's bias at the truth on a simulated sequence\n"
+                          "  ealio_registration_bias --sequence DIR --config C [--window 10]",
+                          __FILE__);
+  try {
+    return Run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ealio_registration_bias: %s\n", e.what());
+    return 1;
+  }
+}
