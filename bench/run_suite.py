@@ -10,7 +10,8 @@ iG-LIO and EA-LIO papers do on BotanicGarden), and writes into the results folde
                                          breakdown, peak resident memory
   map_accuracy.md                        the map against the true surfaces (ealio_map_eval):
                                          mean distance, fractions beyond 0.10 m and 0.30 m
-  ape_table.csv, results.json            every number, per run
+  ape_table.csv, results.json            every number, per run; a run ealio_run calls degraded
+                                         (the LiDAR constrained too few scans) is marked so
   machine.txt                            CPU, cores, compiler, build type
 
   bench/run_suite.py [--suite default] [--modes baseline,angle,full] [--repeat 5]
@@ -71,17 +72,24 @@ def parse_args():
     return p.parse_args()
 
 
-def run(cmd, log):
-    """Runs cmd, appending its output to log; returns (wall seconds, peak RSS in MB)."""
+# ealio_run's exit code for a degraded run (the LiDAR constrained too few scans): a result of
+# the sequence, reported in the tables, not a failure of the runner.
+EXIT_DEGRADED = 3
+
+
+def run(cmd, log, accept=(0,)):
+    """Runs cmd, appending its output to log; returns (wall seconds, peak RSS in MB, exit
+    code). An exit code outside `accept` stops the runner."""
     t0 = time.monotonic()
     with open(log, "a") as f:
         f.write("$ " + " ".join(cmd) + "\n")
         f.flush()
         proc = subprocess.Popen(cmd, stdout=f, stderr=subprocess.STDOUT)
         _, status, usage = os.wait4(proc.pid, 0)
-    if os.waitstatus_to_exitcode(status) != 0:
+    code = os.waitstatus_to_exitcode(status)
+    if code not in accept:
         sys.exit("run_suite: command failed (see %s): %s" % (log, " ".join(cmd)))
-    return time.monotonic() - t0, usage.ru_maxrss / 1024.0
+    return time.monotonic() - t0, usage.ru_maxrss / 1024.0, code
 
 
 def suite_sequences(args):
@@ -116,7 +124,7 @@ def run_mode(args, data, run_dir, mode, log):
         cmd.append("--threads=%d" % args.threads)
     if args.pin >= 0:
         cmd = ["taskset", "-c", str(args.pin)] + cmd
-    wall, rss = run(cmd, log)
+    wall, rss, code = run(cmd, log, accept=(0, EXIT_DEGRADED))
     run([app(args, "ealio_eval"), "--est", os.path.join(run_dir, "trajectory.tum"),
          "--ref", os.path.join(data, "ground_truth.tum"), "--align", "origin", "--delta", "0",
          "--out", run_dir], log)
@@ -125,7 +133,8 @@ def run_mode(args, data, run_dir, mode, log):
     with open(os.path.join(run_dir, "summary.json")) as f:
         summary = json.load(f)
     result = {"rmse": ape["rmse"], "max": ape["max"], "mean": ape["mean"], "wall_s": wall,
-              "peak_rss_mb": rss, "summary": summary, "trajectory": trajectory_bytes(run_dir)}
+              "peak_rss_mb": rss, "summary": summary, "trajectory": trajectory_bytes(run_dir),
+              "degraded": code == EXIT_DEGRADED}
     result.update(map_accuracy(args, data, run_dir, log))
     return result
 
@@ -153,7 +162,9 @@ def table(results, seqs, modes, metric):
     for name, _ in seqs:
         vals = [statistics.mean(r[metric] for r in results[name][m]) for m in modes]
         best = min(vals)
-        cells = [("**%.3f**" if v == best else "%.3f") % v for v in vals]
+        cells = [("**%.3f**" if v == best else "%.3f") % v +
+                 (" (degraded)" if any(r.get("degraded") for r in results[name][m]) else "")
+                 for v, m in zip(vals, modes)]
         lines.append("| %s | %s |" % (name, " | ".join(cells)))
     if "baseline" in modes and "full" in modes:
         red = []

@@ -68,6 +68,12 @@ if(EALIO_BUILD_APPS)
       --build ${PROJECT_BINARY_DIR} --cache ${PROJECT_BINARY_DIR}/test_data/suite
       --out ${CMAKE_CURRENT_BINARY_DIR}/suite_quick)
   set_tests_properties(suite_runner_quick PROPERTIES LABELS suite TIMEOUT 900)
+  # The same through BotanicGarden's VLP-16 rig with its shipped config (--frame gt).
+  add_test(NAME suite_runner_quick_vlp16
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/run_suite.py --quick --sensor vlp16
+      --build ${PROJECT_BINARY_DIR} --cache ${PROJECT_BINARY_DIR}/test_data/suite
+      --out ${CMAKE_CURRENT_BINARY_DIR}/suite_quick_vlp16)
+  set_tests_properties(suite_runner_quick_vlp16 PROPERTIES LABELS suite TIMEOUT 900)
 endif()
 
 # The long-run gate (docs/long_run.md): three minutes of the demo loop streamed into Odometry
