@@ -30,7 +30,9 @@ DEFINE_string(bag, "",
               "bag (ROS1 .bag, rosbag2 folder, .db3 or .mcap) holding the IMU (sensor_msgs/Imu)");
 DEFINE_string(imu_topic, "/livox/imu", "IMU topic; it must be the reference's body frame");
 DEFINE_string(acc_unit, "g", "unit of the accelerometer: g (Livox) or m/s^2");
-DEFINE_string(ref, "", "reference trajectory (TUM), T_world_body with body = the IMU");
+DEFINE_string(ref, "",
+              "reference trajectory (TUM), T_world_body with body = the IMU (not the VLP-16 "
+              "ground truth of the simulated avia+vlp16 and vlp16 rigs)");
 DEFINE_string(bias_acc, "0 0 0", "accelerometer bias at the reference's start, m/s^2");
 DEFINE_string(bias_acc_end, "", "bias at the reference's end (linear between); empty: constant");
 DEFINE_double(static_bias_seconds, 0.0,
