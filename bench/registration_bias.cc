@@ -11,8 +11,13 @@
 // is registered from its true pose (SlidingWindowEstimator::RegisterAt, the LiDAR alone)
 // against a map of the --window scans before it at their true poses; the offset of the
 // result is printed per scan (rotation vector in deg and translation in m, both in the IMU
-// frame) with the mean and standard deviation over the scans.
+// frame) with the mean and standard deviation over the scans. --breakdown also splits the
+// point-to-plane matches at the truth by where they lie (below or above the LiDAR, a plane
+// facing up/down or sideways, five range bands) and prints the rotation each group alone would
+// move the scan by (-H^-1 g of the summed matches' Hessian H and this group's gradient g):
+// the groups that carry the bias.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -31,6 +36,7 @@
 #include "lio/config.h"
 #include "lio/scan_preparation.h"
 #include "lio/sliding_window.h"
+#include "mapping/correspondence.h"
 #include "mapping/voxel_map.h"
 
 DEFINE_string(sequence, "", "simulated sequence folder (sequence.bag, ground_truth.tum)");
@@ -39,6 +45,7 @@ DEFINE_string(mode, "baseline", "baseline, angle or full: the residuals the regi
 DEFINE_int32(window, 10, "scans before each measured one whose points make its map");
 DEFINE_int32(start, 60, "first scan measured");
 DEFINE_int32(every, 15, "scans between two measured ones");
+DEFINE_bool(breakdown, false, "split the point-to-plane pull at the truth by region");
 
 namespace {
 
@@ -102,6 +109,59 @@ struct Offsets {
   }
 };
 
+// The point-to-plane matches at the true pose, summed per region: their rotation gradient and
+// Hessian (body frame, right perturbation), with the estimator's weight.
+class PullByRegion {
+ public:
+  static constexpr int kBands = 5;  // range: < 5, < 10, < 20, < 40, beyond, m
+  static constexpr int kRegions = 4 * kBands;
+
+  void Add(const lio::BodyScan& scan, const ealio::mapping::VoxelMap& map,
+           const Eigen::Isometry3d& T_true, const lio::OdometryParams& params) {
+    const ealio::mapping::CorrespondenceSearch search(map, params.correspondence);
+    const Eigen::Vector3d viewpoint = T_true * scan.sensor_origin;
+    const double w2 =
+        params.estimator.point_to_plane_weight * params.estimator.point_to_plane_weight;
+    for (const Eigen::Vector3d& p : scan.points) {
+      const Eigen::Vector3d p_world = T_true * p;
+      ealio::mapping::PlaneTarget plane;
+      if (!search.FindPlane(p_world, viewpoint, &plane)) continue;
+      const double d = plane.SignedDistance(p_world);
+      if (std::abs(d) > params.estimator.max_point_to_plane_distance) continue;
+      const Eigen::Vector3d J = p.cross(T_true.linear().transpose() * plane.normal);
+      const int r = Region(p_world.z() > viewpoint.z(), std::abs(plane.normal.z()) > 0.7,
+                           (p - scan.sensor_origin).norm());
+      gradient_.col(r) += w2 * d * J;
+      ++count_[r];
+      hessian_ += w2 * J * J.transpose();
+    }
+  }
+
+  void Print() const {
+    static const char* const kBandNames[kBands] = {"0-5 m", "5-10 m", "10-20 m", "20-40 m",
+                                                   "40+ m"};
+    const Eigen::Matrix3d H_inv = hessian_.inverse();
+    std::printf("point-to-plane pull at the truth (rotation each group alone implies, deg):\n");
+    for (int r = 0; r < kRegions; ++r) {
+      const Eigen::Vector3d step = -H_inv * gradient_.col(r) * 180.0 / M_PI;
+      std::printf("  %-5s %-15s %-7s %7d matches: %+.4f %+.4f %+.4f\n",
+                  r / (2 * kBands) ? "above" : "below",
+                  (r / kBands) % 2 ? "facing up/down" : "facing sideways", kBandNames[r % kBands],
+                  count_[r], step(0), step(1), step(2));
+    }
+  }
+
+ private:
+  static int Region(bool above, bool horizontal, double range) {
+    const int band = range < 5 ? 0 : range < 10 ? 1 : range < 20 ? 2 : range < 40 ? 3 : 4;
+    return (above ? 2 * kBands : 0) + (horizontal ? kBands : 0) + band;
+  }
+
+  Eigen::Matrix<double, 3, kRegions> gradient_ = Eigen::Matrix<double, 3, kRegions>::Zero();
+  std::array<int, kRegions> count_{};
+  Eigen::Matrix3d hessian_ = Eigen::Matrix3d::Zero();
+};
+
 int Run() {
   if (FLAGS_sequence.empty() || FLAGS_config.empty()) {
     throw std::invalid_argument("--sequence and --config are required");
@@ -124,6 +184,7 @@ int Run() {
   io::BagReader reader(FLAGS_sequence + "/sequence.bag", input);
   std::deque<std::vector<Eigen::Vector3d>> recent;  // the last scans' points, world frame
   Offsets offsets;
+  PullByRegion pull;
   io::BagMessage msg;
   for (int k = 0; reader.Next(&msg);) {
     if (msg.kind != io::BagMessageKind::kLidar) continue;
@@ -134,6 +195,7 @@ int Run() {
     if (k >= FLAGS_start && (k - FLAGS_start) % FLAGS_every == 0) {
       ealio::mapping::VoxelMap map(config.odometry.map);
       for (const auto& points : recent) map.Insert(points);
+      if (FLAGS_breakdown) pull.Add(scan.body, map, T_true, config.odometry);
       Eigen::Isometry3d T = T_true;
       const lio::SolveReport r = estimator.RegisterAt(scan.body, map, 10, &T);
       const Eigen::Isometry3d D = T_true.inverse() * T;
@@ -154,6 +216,7 @@ int Run() {
   }
   if (offsets.rows.empty()) throw std::runtime_error("no scan was registered");
   offsets.Print();
+  if (FLAGS_breakdown) pull.Print();
   return 0;
 }
 
