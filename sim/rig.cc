@@ -43,6 +43,21 @@ void GroundTruthOfVlp16(Rig* rig) {
   rig->T_body_gt = rig->lidars.back().T_body_lidar;
 }
 
+// The shipped config of a pair, or "": BotanicGarden's configs on its rigs (whose ground
+// truth is the VLP-16's), the generic Livox ones elsewhere.
+std::string ShippedConfig(const Rig& rig, const LidarMount& lidar, const ImuMount& imu) {
+  const bool botanic = rig.gt_frame == "velodyne";
+  if (imu.topic == "/imu/data" && lidar.model.name == "vlp16" && botanic) {
+    return "config/botanic_garden_vlp16.yaml";
+  }
+  if (imu.topic != "/livox/imu") return "";
+  if (lidar.model.name == "avia") {
+    return botanic ? "config/botanic_garden_avia.yaml" : "config/sim_avia.yaml";
+  }
+  if (lidar.model.name == "mid360") return "config/mid360.yaml";
+  return "";
+}
+
 }  // namespace
 
 Rig MakeRig(const std::string& sensor) {
@@ -72,25 +87,6 @@ Rig MakeRig(const std::string& sensor) {
   }
   return rig;
 }
-
-namespace {
-
-// The shipped config of a pair, or "": BotanicGarden's configs on its rigs (whose ground
-// truth is the VLP-16's), the generic Livox ones elsewhere.
-std::string ShippedConfig(const Rig& rig, const LidarMount& lidar, const ImuMount& imu) {
-  const bool botanic = rig.gt_frame == "velodyne";
-  if (imu.topic == "/imu/data" && lidar.model.name == "vlp16" && botanic) {
-    return "config/botanic_garden_vlp16.yaml";
-  }
-  if (imu.topic != "/livox/imu") return "";
-  if (lidar.model.name == "avia") {
-    return botanic ? "config/botanic_garden_avia.yaml" : "config/sim_avia.yaml";
-  }
-  if (lidar.model.name == "mid360") return "config/mid360.yaml";
-  return "";
-}
-
-}  // namespace
 
 std::vector<ShippedPair> ShippedPairs(const Rig& rig) {
   std::vector<ShippedPair> out;
