@@ -46,6 +46,8 @@ DEFINE_int32(window, 10, "scans before each measured one whose points make its m
 DEFINE_int32(start, 60, "first scan measured");
 DEFINE_int32(every, 15, "scans between two measured ones");
 DEFINE_bool(breakdown, false, "split the point-to-plane pull at the truth by region");
+DEFINE_double(max_tilt_bias_deg, -1.0,
+              ">= 0: exit 1 if the mean roll or pitch offset exceeds this (a regression gate)");
 
 namespace {
 
@@ -93,10 +95,15 @@ std::vector<Eigen::Vector3d> CorrectedPoints(const ealio::LidarScan& scan, const
 struct Offsets {
   std::vector<Eigen::Matrix<double, 6, 1>> rows;  // rotation (deg), translation (m)
 
-  void Print() const {
-    Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero(), var = mean;
+  Eigen::Matrix<double, 6, 1> Mean() const {
+    Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
     for (const auto& r : rows) mean += r;
-    mean /= static_cast<double>(rows.size());
+    return mean / static_cast<double>(rows.size());
+  }
+
+  void Print() const {
+    const Eigen::Matrix<double, 6, 1> mean = Mean();
+    Eigen::Matrix<double, 6, 1> var = Eigen::Matrix<double, 6, 1>::Zero();
     for (const auto& r : rows) var += (r - mean).cwiseAbs2();
     var /= static_cast<double>(std::max<std::size_t>(rows.size() - 1, 1));
     const Eigen::Matrix<double, 6, 1> sd = var.cwiseSqrt();
@@ -217,6 +224,13 @@ int Run() {
   if (offsets.rows.empty()) throw std::runtime_error("no scan was registered");
   offsets.Print();
   if (FLAGS_breakdown) pull.Print();
+  const Eigen::Matrix<double, 6, 1> mean = offsets.Mean();
+  if (FLAGS_max_tilt_bias_deg >= 0.0 &&
+      std::max(std::abs(mean(0)), std::abs(mean(1))) > FLAGS_max_tilt_bias_deg) {
+    std::fprintf(stderr, "ealio_registration_bias: a tilt bias of %.4f / %.4f deg exceeds %.4f\n",
+                 mean(0), mean(1), FLAGS_max_tilt_bias_deg);
+    return 1;
+  }
   return 0;
 }
 

@@ -67,13 +67,25 @@ if(EALIO_BUILD_APPS)
     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/run_suite.py --quick
       --build ${PROJECT_BINARY_DIR} --cache ${PROJECT_BINARY_DIR}/test_data/suite
       --out ${CMAKE_CURRENT_BINARY_DIR}/suite_quick)
-  set_tests_properties(suite_runner_quick PROPERTIES LABELS suite TIMEOUT 900)
+  set_tests_properties(suite_runner_quick PROPERTIES LABELS suite TIMEOUT 900
+    FIXTURES_SETUP suite_demo)
   # The same through BotanicGarden's VLP-16 rig with its shipped config (--frame gt).
   add_test(NAME suite_runner_quick_vlp16
     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/run_suite.py --quick --sensor vlp16
       --build ${PROJECT_BINARY_DIR} --cache ${PROJECT_BINARY_DIR}/test_data/suite
       --out ${CMAKE_CURRENT_BINARY_DIR}/suite_quick_vlp16)
   set_tests_properties(suite_runner_quick_vlp16 PROPERTIES LABELS suite TIMEOUT 900)
+endif()
+
+# The Avia's registration stays unbiased at the true poses of the demo (docs/results.md, the
+# VLP-16 in the trees: its ring scans are biased by about 0.1 deg of pitch a scan there).
+if(TARGET ealio_registration_bias AND EALIO_BUILD_APPS)
+  add_test(NAME registration_bias_quick
+    COMMAND ealio_registration_bias --sequence ${PROJECT_BINARY_DIR}/test_data/suite/demo_seed1
+      --config ${PROJECT_SOURCE_DIR}/config/sim_avia.yaml --start 30 --every 10
+      --max_tilt_bias_deg 0.03)
+  set_tests_properties(registration_bias_quick PROPERTIES LABELS suite TIMEOUT 600
+    FIXTURES_REQUIRED suite_demo)
 endif()
 
 # The long-run gate (docs/long_run.md): three minutes of the demo loop streamed into Odometry
