@@ -91,8 +91,11 @@ int Run() {
       stderr, "wrote %s (%llu scans, %llu points, %llu IMU samples), %s, %s\n", out.bag.c_str(),
       static_cast<unsigned long long>(out.scans), static_cast<unsigned long long>(out.points),
       static_cast<unsigned long long>(out.imu_samples), out.ground_truth.c_str(), out.meta.c_str());
-  for (const std::string& config : out.configs)
-    std::fprintf(stderr, "runs with %s\n", config.c_str());
+  const ealio::sim::Rig rig = ealio::sim::MakeRig(spec.sensor);
+  for (const ealio::sim::ShippedPair& p : ealio::sim::ShippedPairs(rig)) {
+    std::fprintf(stderr, "runs with %s (%s + %s)\n", p.config.c_str(),
+                 rig.lidars[p.lidar].topic.c_str(), rig.imus[p.imu].topic.c_str());
+  }
   const ealio::sim::MotionMaxima& m = out.motion;
   const ealio::sim::PlatformLimits& l = out.limits;
   std::fprintf(stderr,

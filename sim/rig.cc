@@ -43,21 +43,6 @@ void GroundTruthOfVlp16(Rig* rig) {
   rig->T_body_gt = rig->lidars.back().T_body_lidar;
 }
 
-// The shipped config of a pair, or "": BotanicGarden's configs on its rigs (whose ground
-// truth is the VLP-16's), the generic Livox ones elsewhere.
-std::string ShippedConfig(const Rig& rig, const LidarMount& lidar, const ImuMount& imu) {
-  const bool botanic = rig.gt_frame == "velodyne";
-  if (imu.topic == "/imu/data" && lidar.model.name == "vlp16" && botanic) {
-    return "config/botanic_garden_vlp16.yaml";
-  }
-  if (imu.topic != "/livox/imu") return "";
-  if (lidar.model.name == "avia") {
-    return botanic ? "config/botanic_garden_avia.yaml" : "config/sim_avia.yaml";
-  }
-  if (lidar.model.name == "mid360") return "config/mid360.yaml";
-  return "";
-}
-
 }  // namespace
 
 Rig MakeRig(const std::string& sensor) {
@@ -88,11 +73,28 @@ Rig MakeRig(const std::string& sensor) {
   return rig;
 }
 
+// BotanicGarden's configs on its rigs (whose ground truth is the VLP-16's), the generic
+// Livox ones elsewhere.
+std::string ShippedConfig(const Rig& rig, int lidar_index, int imu_index) {
+  const LidarMount& lidar = rig.lidars[lidar_index];
+  const ImuMount& imu = rig.imus[imu_index];
+  const bool botanic = rig.gt_frame == "velodyne";
+  if (imu.topic == "/imu/data" && lidar.model.name == "vlp16" && botanic) {
+    return "config/botanic_garden_vlp16.yaml";
+  }
+  if (imu.topic != "/livox/imu") return "";
+  if (lidar.model.name == "avia") {
+    return botanic ? "config/botanic_garden_avia.yaml" : "config/sim_avia.yaml";
+  }
+  if (lidar.model.name == "mid360") return "config/mid360.yaml";
+  return "";
+}
+
 std::vector<ShippedPair> ShippedPairs(const Rig& rig) {
   std::vector<ShippedPair> out;
   for (size_t l = 0; l < rig.lidars.size(); ++l) {
     for (size_t i = 0; i < rig.imus.size(); ++i) {
-      const std::string config = ShippedConfig(rig, rig.lidars[l], rig.imus[i]);
+      const std::string config = ShippedConfig(rig, static_cast<int>(l), static_cast<int>(i));
       if (!config.empty()) out.push_back({static_cast<int>(l), static_cast<int>(i), config});
     }
   }

@@ -72,14 +72,14 @@ struct ShippedPair {
   std::string config;      // relative to the source tree: "config/botanic_garden_vlp16.yaml"
 };
 std::vector<ShippedPair> ShippedPairs(const Rig& rig);
+// The shipped config of the pair (lidar, imu) of the rig, or "" when none runs it.
+std::string ShippedConfig(const Rig& rig, int lidar, int imu);
 
 struct SequenceOutput {
   std::string bag;           // DIR/sequence.bag (rosbag2: DIR/sequence/ or DIR/sequence.mcap)
   std::string ground_truth;  // DIR/ground_truth.tum, T_world_gt (Rig::gt_frame)
   std::string meta;          // DIR/meta.yaml
   std::uint64_t scans = 0, points = 0, imu_samples = 0;
-  // The shipped configs that run this sequence unchanged, as "config/X.yaml (LiDAR + IMU)".
-  std::vector<std::string> configs;
   MotionMaxima motion;    // what the ground truth reaches, also in meta.yaml
   PlatformLimits limits;  // what it was held to
   std::string style;      // wheeled | handheld

@@ -69,22 +69,16 @@ void WriteMotion(std::ostream& f, const SequenceOutput& out) {
     << ", min_turn_radius: " << l.min_turn_radius << "}\n";
 }
 
-// The shipped config that runs this pair of the rig unchanged, or "".
-std::string ConfigOf(const Rig& rig, const LidarMount& lidar, const ImuMount& imu) {
-  for (const ShippedPair& p : ShippedPairs(rig)) {
-    if (&rig.lidars[p.lidar] == &lidar && &rig.imus[p.imu] == &imu) return p.config;
-  }
-  return "";
-}
-
 // T_imu_lidar for every LiDAR and IMU of the rig, what a config's extrinsics.imu_lidar takes,
 // so nobody composes T_body_imu^-1 T_body_lidar by hand.
 void WritePairs(std::ostream& f, const Rig& rig) {
   f << "pairs:                 # extrinsics.imu_lidar of a config for each LiDAR and IMU\n";
-  for (const LidarMount& l : rig.lidars) {
-    for (const ImuMount& im : rig.imus) {
+  for (size_t li = 0; li < rig.lidars.size(); ++li) {
+    for (size_t ii = 0; ii < rig.imus.size(); ++ii) {
+      const LidarMount& l = rig.lidars[li];
+      const ImuMount& im = rig.imus[ii];
       const Eigen::Isometry3d T = im.T_body_imu.inverse() * l.T_body_lidar;
-      const std::string config = ConfigOf(rig, l, im);
+      const std::string config = ShippedConfig(rig, static_cast<int>(li), static_cast<int>(ii));
       f << "  - {lidar: " << l.topic << ", imu: " << im.topic
         << ", T_imu_lidar: {t: " << Vec(T.translation())
         << ", q_xyzw: " << Quat(Eigen::Quaterniond(T.linear()))
@@ -275,10 +269,6 @@ SequenceOutput GenerateSequence(const SequenceSpec& spec_in, const std::string& 
     }
   }
   bag.Close();
-  for (const ShippedPair& p : ShippedPairs(rig)) {
-    out.configs.push_back(p.config + " (" + rig.lidars[p.lidar].topic + " + " +
-                          rig.imus[p.imu].topic + ")");
-  }
   out.motion = MeasureMotion(trajectory, t_end);
   out.limits = trajectory.limits();
   out.style = StyleName(tp.style);
