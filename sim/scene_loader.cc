@@ -220,8 +220,7 @@ void CheckDrivable(const YamlReader& r, const TrajectoryParams& t, const Terrain
   try {
     const Trajectory check(t, terrain, 1);
   } catch (const SimError& e) {
-    const std::string prefix = "trajectory: ", what = e.what();
-    r.Fail("", what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+    r.Fail("", TrajectoryErrorReason(e));
   }
 }
 

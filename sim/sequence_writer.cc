@@ -161,9 +161,8 @@ Trajectory BuildTrajectory(const TrajectoryParams& tp, const SceneSpec& scene,
   try {
     return Trajectory(tp, scene.terrain, MixBits(spec.seed * 7 + 1));
   } catch (const SimError& e) {
-    const std::string prefix = "trajectory: ", what = e.what();
     throw SimError(scene.file + ": trajectories." + spec.trajectory + ": " +
-                   (what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what));
+                   TrajectoryErrorReason(e));
   }
 }
 

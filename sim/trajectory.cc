@@ -25,8 +25,10 @@ void PathAt(const PathSpline& path, const Jet2& s, Jet2 p[2], Jet2 tangent[2]) {
   path.Evaluate(s, p, tangent);
 }
 
+constexpr char kErrorPrefix[] = "trajectory: ";
+
 void Check(bool ok, const std::string& what) {
-  if (!ok) throw SimError("trajectory: " + what);
+  if (!ok) throw SimError(kErrorPrefix + what);
 }
 
 std::string Metres(double x) {
@@ -68,6 +70,11 @@ std::string Point(const Eigen::Vector2d& p) {
 }
 
 }  // namespace
+
+std::string TrajectoryErrorReason(const SimError& e) {
+  const std::string what = e.what(), prefix = kErrorPrefix;
+  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
+}
 
 Trajectory::Trajectory(const TrajectoryParams& params, const TerrainParams& terrain,
                        std::uint64_t seed)

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,6 +16,7 @@
 
 #include "sim/path_spline.h"
 #include "sim/platform_limits.h"
+#include "sim/sim_error.h"
 #include "sim/terrain.h"
 
 namespace ealio::sim {
@@ -68,6 +70,10 @@ struct DrivenState {
   double curvature = 0.0;                 // 1/m, of the path, positive to the left
   double yaw_rate = 0.0, yaw_acceleration = 0.0, lateral_acceleration = 0.0;
 };
+
+// The reason in a Trajectory's SimError without its "trajectory: " prefix, for a caller that
+// names the trajectory itself (the scene file and the trajectory's key).
+std::string TrajectoryErrorReason(const SimError& e);
 
 class Trajectory {
  public:
