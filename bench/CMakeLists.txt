@@ -28,5 +28,5 @@ ealio_set_target_properties(ealio_long_run)
 # Not a Google Benchmark: the LiDAR registration's bias at the true poses of a simulated
 # sequence (docs/results.md, "The VLP-16 in the trees").
 add_executable(ealio_registration_bias registration_bias.cc)
-target_link_libraries(ealio_registration_bias PRIVATE ealio::lio gflags)
+target_link_libraries(ealio_registration_bias PRIVATE ealio::lio ealio::eval gflags)
 ealio_set_target_properties(ealio_registration_bias)

@@ -31,6 +31,7 @@
 
 #include "apps/flags.h"
 #include "core/so3.h"
+#include "eval/pose_track.h"
 #include "io/bag_reader.h"
 #include "io/trajectory.h"
 #include "lio/config.h"
@@ -55,38 +56,24 @@ namespace io = ealio::io;
 namespace lio = ealio::lio;
 using ealio::StampedPose;
 
-// The ground truth at time t, interpolated (linear position, slerp attitude).
-class TruthTrack {
- public:
-  explicit TruthTrack(std::vector<StampedPose> poses) : poses_(std::move(poses)) {
-    if (poses_.size() < 2) throw std::runtime_error("the ground truth has fewer than 2 poses");
-  }
-
-  Eigen::Isometry3d At(double t) const {
-    while (k_ + 2 < poses_.size() && poses_[k_ + 1].time <= t) ++k_;
-    while (k_ > 0 && poses_[k_].time > t) --k_;
-    const StampedPose& a = poses_[k_];
-    const StampedPose& b = poses_[k_ + 1];
-    const double u = std::clamp((t - a.time) / (b.time - a.time), 0.0, 1.0);
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = a.q.slerp(u, b.q).normalized().toRotationMatrix();
-    T.translation() = a.p + u * (b.p - a.p);
-    return T;
-  }
-
- private:
-  std::vector<StampedPose> poses_;
-  mutable std::size_t k_ = 0;  // the last interval used: scans come in time order
-};
+// T_world_gt at time t of the ground truth (its first or last pose outside its span).
+Eigen::Isometry3d PoseAt(ealio::eval::PoseTrack* truth, double t) {
+  const StampedPose p = truth->At(std::clamp(t, truth->start_time(), truth->end_time()));
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = p.q.normalized().toRotationMatrix();
+  T.translation() = p.p;
+  return T;
+}
 
 // The scan's points moved to the LiDAR frame at its end by the true motion.
-std::vector<Eigen::Vector3d> CorrectedPoints(const ealio::LidarScan& scan, const TruthTrack& truth,
+std::vector<Eigen::Vector3d> CorrectedPoints(const ealio::LidarScan& scan,
+                                             ealio::eval::PoseTrack* truth,
                                              const Eigen::Isometry3d& T_gt_lidar) {
-  const Eigen::Isometry3d T_end_inv = (truth.At(scan.time_end) * T_gt_lidar).inverse();
+  const Eigen::Isometry3d T_end_inv = (PoseAt(truth, scan.time_end) * T_gt_lidar).inverse();
   std::vector<Eigen::Vector3d> out;
   out.reserve(scan.points.size());
   for (const ealio::LidarPoint& p : scan.points) {
-    const Eigen::Isometry3d T = T_end_inv * truth.At(p.time) * T_gt_lidar;
+    const Eigen::Isometry3d T = T_end_inv * PoseAt(truth, p.time) * T_gt_lidar;
     out.push_back(T * p.p_lidar.cast<double>());
   }
   return out;
@@ -180,7 +167,9 @@ int Run() {
   lio::ApplyMode(lio::ParseMode(FLAGS_mode), &config.odometry);
   const Eigen::Isometry3d& T_imu_lidar = config.odometry.T_imu_lidar;
   const Eigen::Isometry3d T_gt_lidar = config.T_imu_gt.inverse() * T_imu_lidar;
-  const TruthTrack truth(io::ReadTum(FLAGS_sequence + "/ground_truth.tum"));
+  const std::vector<StampedPose> truth_poses = io::ReadTum(FLAGS_sequence + "/ground_truth.tum");
+  if (truth_poses.size() < 2) throw std::runtime_error("the ground truth has fewer than 2 poses");
+  ealio::eval::PoseTrack truth(truth_poses);
   const lio::ScanPreparation prep(config.odometry.preprocess, config.odometry.normals, T_imu_lidar);
   const lio::SlidingWindowEstimator estimator(config.odometry);
   const bool normals = config.odometry.estimator.mode != lio::Mode::kBaseline;
@@ -196,9 +185,9 @@ int Run() {
   for (int k = 0; reader.Next(&msg);) {
     if (msg.kind != io::BagMessageKind::kLidar) continue;
     const lio::PreparedScan scan =
-        prep.Prepare(msg.scan.time_end, CorrectedPoints(msg.scan, truth, T_gt_lidar), normals);
+        prep.Prepare(msg.scan.time_end, CorrectedPoints(msg.scan, &truth, T_gt_lidar), normals);
     const Eigen::Isometry3d T_true =
-        truth.At(msg.scan.time_end) * T_gt_lidar * T_imu_lidar.inverse();
+        PoseAt(&truth, msg.scan.time_end) * T_gt_lidar * T_imu_lidar.inverse();
     if (k >= FLAGS_start && (k - FLAGS_start) % FLAGS_every == 0) {
       ealio::mapping::VoxelMap map(config.odometry.map);
       for (const auto& points : recent) map.Insert(points);

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "eval/eval_error.h"
+#include "eval/pose_track.h"
 #include "eval/validate.h"
 
 namespace ealio::eval {
@@ -50,33 +51,6 @@ void CheckInputs(const std::vector<ImuSample>& imu, const std::vector<StampedPos
   }
 }
 
-// The reference interpolated at increasing times: positions linearly, attitudes by slerp.
-class ReferenceCursor {
- public:
-  explicit ReferenceCursor(const std::vector<StampedPose>& poses) : poses_(poses) {}
-
-  // Requires poses_.front().time <= t <= poses_.back().time and t not below the last call's.
-  StampedPose At(double t) {
-    while (k_ + 2 < poses_.size() && poses_[k_ + 1].time <= t) ++k_;
-    const StampedPose& a = poses_[k_];
-    const StampedPose& b = poses_[k_ + 1];
-    const double f = (t - a.time) / (b.time - a.time);
-    StampedPose out;
-    out.time = t;
-    out.p = a.p + f * (b.p - a.p);
-    out.q = a.q.slerp(f, b.q);
-    return out;
-  }
-  // The mean velocity over the segment At last interpolated in.
-  Eigen::Vector3d SegmentVelocity() const {
-    return (poses_[k_ + 1].p - poses_[k_].p) / (poses_[k_ + 1].time - poses_[k_].time);
-  }
-
- private:
-  const std::vector<StampedPose>& poses_;
-  std::size_t k_ = 0;
-};
-
 // The specific force mapped to a world acceleration, bias and gravity removed.
 Eigen::Vector3d WorldAcceleration(const ImuSample& s, const Eigen::Quaterniond& q_world_imu,
                                   const Eigen::Vector3d& bias, const Eigen::Vector3d& gravity) {
@@ -88,7 +62,7 @@ Eigen::Vector3d StaticBias(const std::vector<ImuSample>& imu,
                            const std::vector<StampedPose>& reference,
                            const DeadReckoningParams& params) {
   const double t0 = reference.front().time;
-  ReferenceCursor cursor(reference);
+  PoseTrack cursor(reference);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int n = 0;
   for (const ImuSample& s : imu) {
@@ -119,7 +93,7 @@ std::vector<PositionAt> IntegrateImu(const std::vector<ImuSample>& imu,
   auto bias_at = [&](double t) {
     return params.bias_acc_start + (t - t0) / (t1 - t0) * (bias_end - params.bias_acc_start);
   };
-  ReferenceCursor cursor(reference);
+  PoseTrack cursor(reference);
   std::vector<PositionAt> out;
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
   Eigen::Vector3d a_prev = Eigen::Vector3d::Zero();
