@@ -5,7 +5,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -18,18 +17,12 @@
 #include "sim/sequence.h"
 #include "sim/sim_error.h"
 #include "sim/trajectory.h"
+#include "test/common/files.h"
 
 namespace ealio::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string TempDir(const std::string& name) {
-  const fs::path p = fs::path(EALIO_BINARY_DIR) / "test_sim_out" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
 
 // A loop whose far end doubles back on itself: waypoints 7, 8, 9 are a hairpin.
 const char* kHairpinScene =
@@ -39,7 +32,7 @@ const char* kHairpinScene =
     "                [0, 1], [-10, 12], [-25, 0], [-10, -12]]\n";
 
 TEST(PlatformLimits, HairpinIsRefusedNamingItsWaypoints) {
-  const std::string file = TempDir("hairpin") + "/my.yaml";
+  const std::string file = ealio::testing::FreshTempDir("ealio_sim_test_", "hairpin") + "/my.yaml";
   std::ofstream(file) << kHairpinScene;
   try {
     LoadSceneFile(file);
@@ -181,9 +174,9 @@ TEST(PlatformLimits, MetaRecordsTheMaxima) {
   s.duration = 8.0;
   s.noise = false;
   const SequenceOutput out =
-      GenerateSequence(s, TempDir("limits_meta"), std::string(EALIO_SOURCE_DIR) + "/config");
-  std::ifstream f(out.meta);
-  const std::string meta((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      GenerateSequence(s, ealio::testing::FreshTempDir("ealio_sim_test_", "limits_meta"),
+                       std::string(EALIO_SOURCE_DIR) + "/config");
+  const std::string meta = ealio::testing::ReadWholeFile(out.meta);
   for (const char* key :
        {"motion:", "  style: wheeled", "  max_speed: ", "  max_yaw_rate: ",
         "  max_yaw_acceleration: ", "  max_lateral_acceleration: ",

@@ -1,6 +1,4 @@
-#include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -12,25 +10,12 @@
 #include "sim/sequence.h"
 #include "sim/suite.h"
 #include "sim/trajectory.h"
+#include "test/common/files.h"
 
 namespace ealio::sim {
 namespace {
 
-namespace fs = std::filesystem;
-
 std::string ConfigDir() { return std::string(EALIO_SOURCE_DIR) + "/config"; }
-
-std::string TempDir(const std::string& name) {
-  const fs::path p = fs::path(EALIO_BINARY_DIR) / "test_sim_out" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
 
 SequenceSpec ShortDemo(std::uint64_t seed) {
   SequenceSpec s;
@@ -42,18 +27,23 @@ SequenceSpec ShortDemo(std::uint64_t seed) {
 }
 
 TEST(Sequence, SameSeedSameBytesOtherSeedOtherNoise) {
-  const SequenceOutput a = GenerateSequence(ShortDemo(1), TempDir("a"), ConfigDir());
-  const SequenceOutput b = GenerateSequence(ShortDemo(1), TempDir("b"), ConfigDir());
-  const SequenceOutput c = GenerateSequence(ShortDemo(2), TempDir("c"), ConfigDir());
+  const SequenceOutput a = GenerateSequence(
+      ShortDemo(1), ealio::testing::FreshTempDir("ealio_sim_test_", "a"), ConfigDir());
+  const SequenceOutput b = GenerateSequence(
+      ShortDemo(1), ealio::testing::FreshTempDir("ealio_sim_test_", "b"), ConfigDir());
+  const SequenceOutput c = GenerateSequence(
+      ShortDemo(2), ealio::testing::FreshTempDir("ealio_sim_test_", "c"), ConfigDir());
   EXPECT_EQ(a.scans, 25u);
   EXPECT_GT(a.points, 100000u);
-  const std::string bag_a = ReadAll(a.bag);
+  const std::string bag_a = ealio::testing::ReadWholeFile(a.bag);
   ASSERT_GT(bag_a.size(), 1000000u);
-  EXPECT_TRUE(bag_a == ReadAll(b.bag));
-  EXPECT_FALSE(bag_a == ReadAll(c.bag));
-  EXPECT_TRUE(ReadAll(a.ground_truth) == ReadAll(b.ground_truth));
-  EXPECT_TRUE(ReadAll(a.meta) == ReadAll(b.meta));
-  EXPECT_FALSE(ReadAll(a.meta) == ReadAll(c.meta));  // other initial biases
+  EXPECT_TRUE(bag_a == ealio::testing::ReadWholeFile(b.bag));
+  EXPECT_FALSE(bag_a == ealio::testing::ReadWholeFile(c.bag));
+  EXPECT_TRUE(ealio::testing::ReadWholeFile(a.ground_truth) ==
+              ealio::testing::ReadWholeFile(b.ground_truth));
+  EXPECT_TRUE(ealio::testing::ReadWholeFile(a.meta) == ealio::testing::ReadWholeFile(b.meta));
+  EXPECT_FALSE(ealio::testing::ReadWholeFile(a.meta) ==
+               ealio::testing::ReadWholeFile(c.meta));  // other initial biases
 }
 
 // meta.yaml gives T_imu_lidar for every LiDAR and IMU, and the shipped config that fits.
@@ -61,7 +51,9 @@ TEST(Sequence, MetaGivesEveryPairsExtrinsic) {
   SequenceSpec spec = ShortDemo(4);
   spec.sensor = "avia+vlp16";
   spec.duration = 0.5;
-  const std::string meta = ReadAll(GenerateSequence(spec, TempDir("pairs"), ConfigDir()).meta);
+  const std::string meta = ealio::testing::ReadWholeFile(
+      GenerateSequence(spec, ealio::testing::FreshTempDir("ealio_sim_test_", "pairs"), ConfigDir())
+          .meta);
   EXPECT_NE(meta.find("  - {lidar: /livox/lidar, imu: /livox/imu, T_imu_lidar: {t: [0.04165, "
                       "0.02326, -0.0284], q_xyzw: [0, 0, 0, 1]}, config: "
                       "config/botanic_garden_avia.yaml}"),
@@ -86,7 +78,8 @@ TEST(Sequence, GroundTruthIsOfTheRigsGroundTruthFrame) {
     SequenceSpec spec = ShortDemo(5);
     spec.sensor = sensor;
     spec.duration = 0.3;
-    const SequenceOutput out = GenerateSequence(spec, TempDir(sensor), ConfigDir());
+    const SequenceOutput out = GenerateSequence(
+        spec, ealio::testing::FreshTempDir("ealio_sim_test_", sensor), ConfigDir());
     const Rig rig = MakeRig(sensor);
     const SceneSpec scene = LoadSceneFile(ResolveSceneFile(spec.scene, ConfigDir()));
     const std::string name =
@@ -106,7 +99,8 @@ TEST(Sequence, BagReadsBackWithBotanicGardenTopics) {
   SequenceSpec spec = ShortDemo(3);
   spec.sensor = "avia+vlp16";
   spec.duration = 2.5;
-  const SequenceOutput out = GenerateSequence(spec, TempDir("read"), ConfigDir());
+  const SequenceOutput out =
+      GenerateSequence(spec, ealio::testing::FreshTempDir("ealio_sim_test_", "read"), ConfigDir());
   io::BagReaderParams p;
   p.lidar_topic = "/livox/lidar";
   p.imu_topic = "/livox/imu";
@@ -151,7 +145,7 @@ TEST(Sequence, ClearErrorsForBadInput) {
   SequenceSpec spec = ShortDemo(1);
   spec.scene = "no_such_scene";
   try {
-    GenerateSequence(spec, TempDir("bad"), ConfigDir());
+    GenerateSequence(spec, ealio::testing::FreshTempDir("ealio_sim_test_", "bad"), ConfigDir());
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_scene"), std::string::npos) << e.what();
@@ -159,14 +153,18 @@ TEST(Sequence, ClearErrorsForBadInput) {
   }
   spec = ShortDemo(1);
   spec.sensor = "kinect";
-  EXPECT_THROW(GenerateSequence(spec, TempDir("bad"), ConfigDir()), std::runtime_error);
+  EXPECT_THROW(
+      GenerateSequence(spec, ealio::testing::FreshTempDir("ealio_sim_test_", "bad"), ConfigDir()),
+      std::runtime_error);
   spec = ShortDemo(1);
   spec.trajectory = "nowhere";
-  EXPECT_THROW(GenerateSequence(spec, TempDir("bad"), ConfigDir()), std::runtime_error);
+  EXPECT_THROW(
+      GenerateSequence(spec, ealio::testing::FreshTempDir("ealio_sim_test_", "bad"), ConfigDir()),
+      std::runtime_error);
 }
 
 TEST(SceneLoader, UnknownKeyAndWrongTypeNameTheKeyAndFile) {
-  const std::string dir = TempDir("yaml");
+  const std::string dir = ealio::testing::FreshTempDir("ealio_sim_test_", "yaml");
   const std::string base =
       "name: t\nbounds: [-10, -10, 10, 10]\nground: {resolution: 0.5}\n"
       "trajectories:\n  a: {waypoints: [[0, 0], [3, 0], [3, 3]]}\n";
