@@ -19,7 +19,7 @@ namespace {
 
 const char* const kSensors[] = {"avia", "mid360", "vlp16", "avia+vlp16"};
 
-Config ShippedConfig(const std::string& relative) {
+Config LoadShippedConfig(const std::string& relative) {
   return LoadConfig(std::string(EALIO_SOURCE_DIR) + "/" + relative);
 }
 
@@ -38,7 +38,7 @@ TEST(ShippedRigs, ConfigsHoldTheRigsCalibration) {
       const sim::LidarMount& lidar = rig.lidars[p.lidar];
       const sim::ImuMount& imu = rig.imus[p.imu];
       const std::string what = std::string(sensor) + ", " + p.config;
-      const Config config = ShippedConfig(p.config);
+      const Config config = LoadShippedConfig(p.config);
       EXPECT_EQ(config.input.lidar_topic, lidar.topic) << what;
       EXPECT_EQ(config.input.imu_topic, imu.topic) << what;
       // The simulator writes acc * acc_scale; the config multiplies it back.
@@ -77,7 +77,7 @@ TEST_P(ShippedRigTracks, WithItsShippedConfigUnchanged) {
   std::string dir = std::string("rig_") + c.sensor;
   for (char& ch : dir) ch = ch == '+' ? '_' : ch;
   const testing::SimSequence seq = testing::CachedSequence(spec, dir);
-  const Config config = ShippedConfig(c.config);
+  const Config config = LoadShippedConfig(c.config);
   const std::vector<Estimate> estimates = testing::RunOdometry(seq.output.bag, config);
   ASSERT_GE(estimates.size(), 50u);
   eval::EvalParams params;
