@@ -15,7 +15,10 @@
 // point-to-plane matches at the truth by where they lie (below or above the LiDAR, a plane
 // facing up/down or sideways, five range bands) and prints the rotation each group alone would
 // move the scan by (-H^-1 g of the summed matches' Hessian H and this group's gradient g):
-// the groups that carry the bias.
+// the groups that carry the bias. --information prints, per measured scan, what the LiDAR
+// terms at the truth know of the position: the eigenvalues of their translation block (m^-2,
+// with the config's degeneracy.hessian_* choice of residuals) and the weakest direction. In a
+// uniform tunnel the weakest should carry next to nothing.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -28,6 +31,7 @@
 #include <vector>
 
 #include <gflags/gflags.h>
+#include <Eigen/Eigenvalues>
 
 #include "apps/flags.h"
 #include "core/so3.h"
@@ -47,6 +51,7 @@ DEFINE_int32(window, 10, "scans before each measured one whose points make its m
 DEFINE_int32(start, 60, "first scan measured");
 DEFINE_int32(every, 15, "scans between two measured ones");
 DEFINE_bool(breakdown, false, "split the point-to-plane pull at the truth by region");
+DEFINE_bool(information, false, "print the LiDAR's position information at the truth per scan");
 DEFINE_double(max_tilt_bias_deg, -1.0,
               ">= 0: exit 1 if the mean roll or pitch offset exceeds this (a regression gate)");
 
@@ -156,6 +161,20 @@ class PullByRegion {
   Eigen::Matrix3d hessian_ = Eigen::Matrix3d::Zero();
 };
 
+// The eigenvalues of the LiDAR terms' translation block at the truth and the weakest direction
+// (world frame): the position information a scan's matches carry.
+void PrintPositionInformation(const lio::SlidingWindowEstimator& estimator,
+                              const lio::BodyScan& scan, const ealio::mapping::VoxelMap& map,
+                              const Eigen::Isometry3d& T_true) {
+  const lio::SolveReport terms = estimator.LidarTermsAt(scan, map, T_true);
+  const Eigen::Matrix3d H_tt = terms.hessian.hessian.topLeftCorner<3, 3>();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(H_tt);
+  const Eigen::Vector3d& l = eig.eigenvalues();
+  const Eigen::Vector3d weak = eig.eigenvectors().col(0);
+  std::printf("  position information %.0f %.0f %.0f m^-2, weakest along %+.3f %+.3f %+.3f\n", l(0),
+              l(1), l(2), weak(0), weak(1), weak(2));
+}
+
 int Run() {
   if (FLAGS_sequence.empty() || FLAGS_config.empty()) {
     throw std::invalid_argument("--sequence and --config are required");
@@ -192,6 +211,7 @@ int Run() {
       ealio::mapping::VoxelMap map(config.odometry.map);
       for (const auto& points : recent) map.Insert(points);
       if (FLAGS_breakdown) pull.Add(scan.body, map, T_true, config.odometry);
+      if (FLAGS_information) PrintPositionInformation(estimator, scan.body, map, T_true);
       Eigen::Isometry3d T = T_true;
       const lio::SolveReport r = estimator.RegisterAt(scan.body, map, 10, &T);
       const Eigen::Isometry3d D = T_true.inverse() * T;

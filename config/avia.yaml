@@ -73,6 +73,9 @@ map:
   num_buckets: 4194304           # hash buckets; a collision replaces the old voxel
   max_points_per_voxel: 20       # points a voxel keeps; a full voxel no longer changes
   min_points_for_covariance: 6   # points before a voxel has a plane and a covariance
+  min_point_spacing: 0.05        # m; a point this close to one its voxel holds is not added, so
+                                 # a voxel holds several scans' lines, not the first scan's one
+                                 # (one line fits any plane through it; docs/results.md)
 
 correspondence:
   gicp_rule: first_valid         # first_valid | nearest_mean

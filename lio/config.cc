@@ -118,6 +118,7 @@ void ReadMapping(YamlReader& r, OdometryParams* p) {
   r.Read("map.num_buckets", &p->map.num_buckets);
   r.Read("map.max_points_per_voxel", &p->map.max_points_per_voxel);
   r.Read("map.min_points_for_covariance", &p->map.min_points_for_covariance);
+  r.Read("map.min_point_spacing", &p->map.min_point_spacing);
   std::string rule;
   if (r.ReadChoice("correspondence.gicp_rule", {"first_valid", "nearest_mean"}, &rule)) {
     p->correspondence.gicp_rule = rule == "first_valid" ? mapping::GicpTargetRule::kFirstValid
@@ -338,6 +339,7 @@ void CheckMappingRanges(const RangeCheck& k, const OdometryParams& p) {
   k.AtLeast("map.num_buckets", p.map.num_buckets, 1);
   k.AtLeast("map.max_points_per_voxel", p.map.max_points_per_voxel, 1);
   k.AtLeast("map.min_points_for_covariance", p.map.min_points_for_covariance, 3);
+  k.AtLeast("map.min_point_spacing", p.map.min_point_spacing, 0.0);
   k.Within("correspondence.plane_k", p.correspondence.plane_k, 3, mapping::kMaxPlaneNeighbors);
   k.Positive("correspondence.plane_radius", p.correspondence.plane_radius);
   k.Positive("correspondence.plane_max_residual", p.correspondence.plane_max_residual);

@@ -28,6 +28,8 @@ void Validate(const VoxelMapParams& p) {
   Require(p.min_points_for_covariance >= 3 && p.min_points_for_covariance <= p.max_points_per_voxel,
           "min_points_for_covariance must be in [3, max_points_per_voxel], got " +
               std::to_string(p.min_points_for_covariance));
+  Require(std::isfinite(p.min_point_spacing) && p.min_point_spacing >= 0.0,
+          "min_point_spacing must be >= 0 and finite");
   Require(p.plane_eigenvalues.allFinite() && p.plane_eigenvalues.minCoeff() > 0.0,
           "plane_eigenvalues must be positive and finite");
 }
@@ -37,6 +39,7 @@ void Validate(const VoxelMapParams& p) {
 VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
   Validate(params_);
   inv_voxel_size_ = 1.0 / params_.voxel_size;
+  min_spacing2_ = static_cast<float>(params_.min_point_spacing * params_.min_point_spacing);
   // The slots' arrays are reserved for the whole capacity, so they never move (a Voxel's
   // offsets and stamps point into them), but they grow with the slots in use: the pages of
   // slots never used are never touched, and the memory a run holds is what its map needs.
@@ -196,7 +199,12 @@ void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::
       break;
     }
     const Eigen::Vector3d& p = points[scratch_[j].second];
-    offsets[v.num_points] = (p - v.center).cast<float>();
+    const Eigen::Vector3f offset = (p - v.center).cast<float>();
+    if (Crowded(offsets, v.num_points, offset)) {
+      ++stats->points_crowded;
+      continue;
+    }
+    offsets[v.num_points] = offset;
     stamps[v.num_points] = stamps_;
     // Welford: the scatter update uses the deviations before and after the mean moves.
     ++v.num_points;
@@ -209,6 +217,15 @@ void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::
   if (v.num_points != before && v.num_points >= params_.min_points_for_covariance) {
     UpdateShape(&v);
   }
+}
+
+bool VoxelMap::Crowded(const Eigen::Vector3f* offsets, int count,
+                       const Eigen::Vector3f& offset) const {
+  if (min_spacing2_ <= 0.0F) return false;
+  for (int i = 0; i < count; ++i) {
+    if ((offsets[i] - offset).squaredNorm() < min_spacing2_) return true;
+  }
+  return false;
 }
 
 void VoxelMap::UpdateShape(Voxel* v) const {

@@ -37,6 +37,10 @@ struct VoxelMapParams {
   int num_buckets = 1 << 22;
   int max_points_per_voxel = 20;  // once full, a voxel no longer changes (iG-LIO uses 50)
   int min_points_for_covariance = 6;
+  // A point closer than this (m) to a point its voxel holds is not added (0: every point is).
+  // A scan's points lie densely along its scan lines; without spacing a voxel fills with the
+  // first scan's few lines, and five neighbours on one line fit any plane through it.
+  double min_point_spacing = 0.0;
   // Eigenvalues (ascending: along the normal first) of the regularised covariance, m^2.
   Eigen::Vector3d plane_eigenvalues{1e-3, 1.0, 1.0};
 };
@@ -66,6 +70,7 @@ struct InsertStats {
   int refused = 0;   // voxels the decider refused (nothing changed)
   int points_added = 0;
   int points_capped = 0;    // not added: their voxel was full
+  int points_crowded = 0;   // not added: within min_point_spacing of one their voxel holds
   int points_rejected = 0;  // non-finite or out of the representable range: ignored
 };
 
@@ -169,12 +174,15 @@ class VoxelMap {
   void ResetVoxel(int slot, const VoxelKey& key);
   void AddPoints(int slot, int begin, int end, const std::vector<Eigen::Vector3d>& points,
                  InsertStats* stats);
+  // True when `offset` lies within min_point_spacing of one of the `count` stored offsets.
+  bool Crowded(const Eigen::Vector3f* offsets, int count, const Eigen::Vector3f& offset) const;
   void UpdateShape(Voxel* voxel) const;
   void Unlink(int slot);
   void PushFront(int slot);
 
   VoxelMapParams params_;
   double inv_voxel_size_;
+  float min_spacing2_ = 0.0F;                      // min_point_spacing squared
   HugeVector<Voxel> voxels_;                       // the slots used, `capacity` reserved
   HugeVector<Eigen::Vector3f> point_pool_;         // max_points offsets per slot
   HugeVector<std::uint32_t> stamp_pool_;           // their stamps (a third of their size)

@@ -86,6 +86,13 @@ if(TARGET ealio_registration_bias AND EALIO_BUILD_APPS)
       --max_tilt_bias_deg 0.03)
   set_tests_properties(registration_bias_quick PROPERTIES LABELS suite TIMEOUT 600
     FIXTURES_REQUIRED suite_demo)
+  # --information names three eigenvalues and the weakest direction for each measured scan.
+  add_test(NAME registration_information_quick
+    COMMAND ealio_registration_bias --sequence ${PROJECT_BINARY_DIR}/test_data/suite/demo_seed1
+      --config ${PROJECT_SOURCE_DIR}/config/sim_avia.yaml --start 30 --every 50 --information)
+  set_tests_properties(registration_information_quick PROPERTIES LABELS suite TIMEOUT 600
+    FIXTURES_REQUIRED suite_demo
+    PASS_REGULAR_EXPRESSION "position information [0-9]+ [0-9]+ [0-9]+ m\\^-2, weakest along")
 endif()
 
 # The long-run gate (docs/long_run.md): three minutes of the demo loop streamed into Odometry

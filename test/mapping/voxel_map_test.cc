@@ -51,7 +51,48 @@ TEST(VoxelMapTest, RejectsBadParams) {
                MappingError);
   EXPECT_THROW(VoxelMap{bad([](VoxelMapParams* p) { p->plane_eigenvalues.x() = -1.0; })},
                MappingError);
+  EXPECT_THROW(VoxelMap{bad([](VoxelMapParams* p) { p->min_point_spacing = -0.1; })}, MappingError);
+  EXPECT_THROW(VoxelMap{bad([](VoxelMapParams* p) { p->min_point_spacing = std::nan(""); })},
+               MappingError);
   EXPECT_NO_THROW(VoxelMap{SmallParams()});
+}
+
+// A scan line across a voxel: points 1 cm apart along x, as a LiDAR lays them.
+std::vector<Vector3d> ScanLine(double y, int n) {
+  std::vector<Vector3d> out;
+  for (int i = 0; i < n; ++i) out.emplace_back(0.01 + 0.01 * i, y, 0.25);
+  return out;
+}
+
+TEST(VoxelMapTest, WithoutSpacingOneScanLineFillsAVoxel) {
+  VoxelMap map(SmallParams());
+  map.Insert(ScanLine(0.1, 40));
+  const InsertStats s = map.Insert(ScanLine(0.4, 40));  // a second line, 30 cm away
+  const Voxel* v = map.Find({0, 0, 0});
+  ASSERT_NE(v, nullptr);
+  EXPECT_EQ(s.points_added, 0);
+  for (int i = 0; i < v->num_points; ++i) EXPECT_NEAR(v->Point(i).y(), 0.1, 1e-6);
+}
+
+TEST(VoxelMapTest, SpacingLeavesRoomForTheLinesOfLaterScans) {
+  VoxelMapParams params = SmallParams();
+  params.min_point_spacing = 0.095;
+  VoxelMap map(params);
+  const InsertStats first = map.Insert(ScanLine(0.1, 40));
+  // Of x = 0.01 ... 0.40 the line keeps 0.01, 0.11, 0.21 and 0.31, one point in ten.
+  EXPECT_EQ(first.points_added, 4);
+  EXPECT_EQ(first.points_crowded, 36);
+  const InsertStats second = map.Insert(ScanLine(0.4, 40));
+  EXPECT_EQ(second.points_added, 4);
+  const Voxel* v = map.Find({0, 0, 0});
+  ASSERT_NE(v, nullptr);
+  ASSERT_EQ(v->num_points, 8);
+  for (int i = 0; i < v->num_points; ++i) {
+    for (int j = 0; j < i; ++j) EXPECT_GE((v->Point(i) - v->Point(j)).norm(), 0.095);
+  }
+  // The voxel's points now span the plane z = 0.25 in both directions: a plane, not a line.
+  ASSERT_TRUE(v->has_covariance);
+  EXPECT_NEAR(std::abs(v->normal.z()), 1.0, 1e-6);
 }
 
 TEST(VoxelMapTest, InsertCreatesOneVoxelPerOccupiedCell) {
