@@ -16,7 +16,7 @@
 // facing up/down or sideways, five range bands) and prints the rotation each group alone would
 // move the scan by (-H^-1 g of the summed matches' Hessian H and this group's gradient g):
 // the groups that carry the bias. --information prints, per measured scan, what the LiDAR
-// terms at the truth know of the position: the eigenvalues of their translation block (m^-2,
+// terms at the truth know of the position: the singular values of their translation block (m^-2,
 // with the config's degeneracy.hessian_* choice of residuals) and the weakest direction. In a
 // uniform tunnel the weakest should carry next to nothing.
 #include <algorithm>
@@ -31,10 +31,10 @@
 #include <vector>
 
 #include <gflags/gflags.h>
-#include <Eigen/Eigenvalues>
 
 #include "apps/flags.h"
 #include "core/so3.h"
+#include "degeneracy/degeneracy_score.h"
 #include "eval/pose_track.h"
 #include "io/bag_reader.h"
 #include "io/trajectory.h"
@@ -161,16 +161,17 @@ class PullByRegion {
   Eigen::Matrix3d hessian_ = Eigen::Matrix3d::Zero();
 };
 
-// The eigenvalues of the LiDAR terms' translation block at the truth and the weakest direction
-// (world frame): the position information a scan's matches carry.
+// The singular values (descending) of the LiDAR terms' translation block at the truth and its
+// weakest direction (world frame), as the degeneracy stage reads them: the position
+// information a scan's matches carry.
 void PrintPositionInformation(const lio::SlidingWindowEstimator& estimator,
                               const lio::BodyScan& scan, const ealio::mapping::VoxelMap& map,
-                              const Eigen::Isometry3d& T_true) {
+                              const Eigen::Isometry3d& T_true, double epsilon) {
   const lio::SolveReport terms = estimator.LidarTermsAt(scan, map, T_true);
-  const Eigen::Matrix3d H_tt = terms.hessian.hessian.topLeftCorner<3, 3>();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(H_tt);
-  const Eigen::Vector3d& l = eig.eigenvalues();
-  const Eigen::Vector3d weak = eig.eigenvectors().col(0);
+  const ealio::degeneracy::BlockConditioning block =
+      ealio::degeneracy::AnalyzeBlock(terms.hessian.hessian.topLeftCorner<3, 3>(), epsilon);
+  const Eigen::Vector3d& l = block.singular_values;
+  const Eigen::Vector3d& weak = block.weakest_direction;
   std::printf("  position information %.0f %.0f %.0f m^-2, weakest along %+.3f %+.3f %+.3f\n", l(0),
               l(1), l(2), weak(0), weak(1), weak(2));
 }
@@ -211,7 +212,10 @@ int Run() {
       ealio::mapping::VoxelMap map(config.odometry.map);
       for (const auto& points : recent) map.Insert(points);
       if (FLAGS_breakdown) pull.Add(scan.body, map, T_true, config.odometry);
-      if (FLAGS_information) PrintPositionInformation(estimator, scan.body, map, T_true);
+      if (FLAGS_information) {
+        PrintPositionInformation(estimator, scan.body, map, T_true,
+                                 config.odometry.degeneracy.epsilon);
+      }
       Eigen::Isometry3d T = T_true;
       const lio::SolveReport r = estimator.RegisterAt(scan.body, map, 10, &T);
       const Eigen::Isometry3d D = T_true.inverse() * T;
