@@ -75,8 +75,8 @@ map:
   max_points_per_voxel: 20       # points a voxel keeps; a full voxel no longer changes
   min_points_for_covariance: 6   # points before a voxel has a plane and a covariance
   min_point_spacing: 0.0         # m; a point this close to one its voxel holds is not added
-                                 # (0: every point until the voxel is full). Measured on a
-                                 # Livox, not kept for ring scans: docs/results.md
+                                 # (0: every point until the voxel is full). Kept for the Avia;
+                                 # the Mid-360 is measured on one sequence only: docs/results.md
 
 correspondence:
   gicp_rule: first_valid         # first_valid | nearest_mean
