@@ -189,7 +189,8 @@ lidar_only:                      # input.imu_topic: none (or ealio_run --clouds 
   angular_acceleration_sigma: 2.0  # rad/s^2, the same for the rotation
   max_rounds: 10                 # association + solve rounds per scan at most
   coarse_scale: 4.0              # first registered against a map this many times coarser; 1 = off
-imu_trust:                       # along the LiDAR's weak directions, a lower accelerometer noise
+imu_trust:                       # the IMU along the LiDAR's weak directions
   weak_acc_noise_scale: 1.0      # times imu.acc_noise along them; 1 = off (measured, not kept)
+  bias_hold_sigma: 0.0           # m/s^2 a scan: the acc. bias held along them; 0 = off (not kept)
   max_condition: 30.0            # a direction of H_tt below lambda_max / this is weak
   release_condition: 10.0        # it stays weak until above lambda_max / this

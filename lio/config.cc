@@ -81,6 +81,7 @@ void ReadInput(YamlReader& r, io::BagReaderParams* in) {
 
 void ReadImuTrust(YamlReader& r, ImuTrustParams* t) {
   r.Read("imu_trust.weak_acc_noise_scale", &t->weak_acc_noise_scale);
+  r.Read("imu_trust.bias_hold_sigma", &t->bias_hold_sigma);
   r.Read("imu_trust.max_condition", &t->directions.max_condition);
   r.Read("imu_trust.release_condition", &t->directions.release_condition);
 }
@@ -421,6 +422,7 @@ void CheckAdaptationRanges(const RangeCheck& k, const OdometryParams& p) {
   k.AtLeast("zero_velocity.min_samples", z.min_samples, 2);
   k.Positive("zero_velocity.velocity_sigma", z.velocity_sigma);
   k.Within("imu_trust.weak_acc_noise_scale", p.imu_trust.weak_acc_noise_scale, 1e-3, 1.0);
+  k.NonNegative("imu_trust.bias_hold_sigma", p.imu_trust.bias_hold_sigma);
   CheckWeakDirectionRanges(k, "imu_trust", p.imu_trust.directions);
   const degeneracy::MapUpdateParams& m = p.map_update;
   k.Positive("map_update.uncertainty_fraction", m.uncertainty_fraction);

@@ -212,6 +212,7 @@ void WriteLidarOnly(const LidarOnlyParams& l, Writer* w) {
 
 void WriteImuTrust(const ImuTrustParams& t, Writer* w) {
   w->Put("imu_trust.weak_acc_noise_scale", t.weak_acc_noise_scale);
+  w->Put("imu_trust.bias_hold_sigma", t.bias_hold_sigma);
   w->Put("imu_trust.max_condition", t.directions.max_condition);
   w->Put("imu_trust.release_condition", t.directions.release_condition);
 }

@@ -390,7 +390,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
       params_.estimator.register_start_scans || start_scans_ >= kBootstrapScans;
   start_scans_ = std::min(start_scans_ + 1, kBootstrapScans);
   SolveReport report = estimator_.AddScan(motion.preintegration(), motion.end(), prepared.body,
-                                          map_, e.still, register_scan);
+                                          map_, e.still, register_scan, BiasHoldDirections(latest));
   e.weak_directions = static_cast<int>(report.weak_directions.size());
   e.state = estimator_.Latest();
   e.gravity_world = estimator_.Gravity();
@@ -532,8 +532,17 @@ AccNoiseShape Odometry::ImuTrustShape(const NavState& start) const {
   return shape;
 }
 
+std::vector<Eigen::Vector3d> Odometry::BiasHoldDirections(const NavState& start) const {
+  if (!(params_.imu_trust.bias_hold_sigma > 0.0)) return {};
+  const Eigen::Matrix3d R_imu_world = start.q_world_imu.toRotationMatrix().transpose();
+  std::vector<Eigen::Vector3d> body;
+  for (const Eigen::Vector3d& d : imu_weak_directions_) body.push_back(R_imu_world * d);
+  return body;
+}
+
 void Odometry::UpdateImuTrust(const SolveReport& report) {
-  if (params_.imu_trust.weak_acc_noise_scale == 1.0 || !report.lidar_used) return;
+  const ImuTrustParams& t = params_.imu_trust;
+  if ((t.weak_acc_noise_scale == 1.0 && !(t.bias_hold_sigma > 0.0)) || !report.lidar_used) return;
   imu_weak_directions_ =
       WeakTranslationDirections(report.hessian.hessian.block<3, 3>(kPos, kPos),
                                 imu_weak_directions_, params_.imu_trust.directions);

@@ -136,6 +136,9 @@ class Odometry {
   void UpdateMap(const BodyScan& body, Estimate* estimate);
   // The accelerometer noise shape of the next interval from `start` (ImuTrustParams).
   AccNoiseShape ImuTrustShape(const NavState& start) const;
+  // imu_trust.bias_hold_sigma: the weak directions in the body frame at `start`, along which
+  // the next state's accelerometer bias is held; empty when off or none is weak.
+  std::vector<Eigen::Vector3d> BiasHoldDirections(const NavState& start) const;
   // The weak directions ImuTrustShape uses, from a registered scan's LiDAR Hessian.
   void UpdateImuTrust(const SolveReport& report);
   // The LiDAR terms of `body` against the map at the IMU's `predicted` pose, for the

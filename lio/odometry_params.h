@@ -102,6 +102,9 @@ struct EstimatorParams {
 // AccNoiseShape); across them, and everywhere the geometry is good, it is unchanged. 1: off.
 struct ImuTrustParams {
   double weak_acc_noise_scale = 1.0;
+  // m/s^2 per scan: along the weak directions the accelerometer bias is held at its last
+  // estimate with this standard deviation (factors/bias_hold_factor.h); 0: not held.
+  double bias_hold_sigma = 0.0;
   WeakDirectionParams directions{true, 30.0, 10.0};
 };
 

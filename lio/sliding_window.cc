@@ -224,7 +224,8 @@ NavState SlidingWindowEstimator::Latest() const {
 SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration,
                                             const NavState& predicted, const BodyScan& scan,
                                             const mapping::VoxelMap& map, bool still,
-                                            bool use_lidar) {
+                                            bool use_lidar,
+                                            const std::vector<Eigen::Vector3d>& hold_bias_along) {
   if (window_.empty()) throw std::logic_error("SlidingWindowEstimator: not initialised");
   State& s = window_.emplace_back();
   s.time = scan.time;
@@ -236,6 +237,10 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
   if (still) {
     s.zero_velocity =
         std::make_unique<factors::ZeroVelocityFactor>(params_.zero_velocity.velocity_sigma);
+  }
+  if (!hold_bias_along.empty()) {
+    s.bias_hold = std::make_unique<factors::BiasHoldFactor>(hold_bias_along, predicted.bias_acc,
+                                                            params_.imu_trust.bias_hold_sigma);
   }
 
   SolveReport report;
@@ -375,6 +380,7 @@ bool SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool last_r
       problem.AddResidualBlock(s.lidar_summary.get(), nullptr, s.lidar_summary->parameter_blocks());
     }
     if (s.zero_velocity) problem.AddResidualBlock(s.zero_velocity.get(), nullptr, s.speed_bias);
+    if (s.bias_hold) problem.AddResidualBlock(s.bias_hold.get(), nullptr, s.speed_bias);
   }
   const EstimatorParams& e = params_.estimator;
   if (terms) {
@@ -539,6 +545,7 @@ void SlidingWindowEstimator::MarginalizeOldest() {
   if (old.zero_velocity) {
     info.AddResidualBlock(old.zero_velocity.get(), nullptr, {old.speed_bias}, {0});
   }
+  if (old.bias_hold) info.AddResidualBlock(old.bias_hold.get(), nullptr, {old.speed_bias}, {0});
   prior_ = info.Marginalize();
   next.imu_from_previous.reset();
   window_.pop_front();

@@ -17,6 +17,7 @@
 #include "core/parallel.h"
 #include "core/pose.h"
 #include "core/preintegration.h"
+#include "factors/bias_hold_factor.h"
 #include "factors/imu_factor.h"
 #include "factors/lidar_hessian.h"
 #include "factors/marginalization_factor.h"
@@ -81,9 +82,13 @@ class SlidingWindowEstimator {
   // is empty), then summarises and marginalises.
   // `still`: the IMU showed the platform at rest over the interval (lio/zero_velocity.h); the
   // new state's velocity then gets a zero-velocity factor of `zero_velocity_sigma` (m/s).
+  // `hold_bias_along` (body frame, may be empty): the new state's accelerometer bias is held
+  // along these directions at the predicted state's, by imu_trust.bias_hold_sigma, which must
+  // then be positive (factors/bias_hold_factor.h throws std::invalid_argument otherwise).
   SolveReport AddScan(const Preintegration& preintegration, const NavState& predicted,
                       const BodyScan& scan, const mapping::VoxelMap& map, bool still = false,
-                      bool use_lidar = true);
+                      bool use_lidar = true,
+                      const std::vector<Eigen::Vector3d>& hold_bias_along = {});
 
   // The LiDAR terms of `scan` against `map` with the body at `T_world_body`: one association
   // and no solve, so the degeneracy stage can read scans whose poses are given (a recording's
@@ -112,6 +117,7 @@ class SlidingWindowEstimator {
     std::unique_ptr<factors::ImuFactor> imu_from_previous;          // null for the oldest
     std::unique_ptr<factors::MarginalizationFactor> lidar_summary;  // null when no LiDAR
     std::unique_ptr<factors::ZeroVelocityFactor> zero_velocity;     // null unless still
+    std::unique_ptr<factors::BiasHoldFactor> bias_hold;             // null unless held
   };
   struct LidarTerms;
   struct TermLists;
