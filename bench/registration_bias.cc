@@ -52,6 +52,9 @@ DEFINE_int32(start, 60, "first scan measured");
 DEFINE_int32(every, 15, "scans between two measured ones");
 DEFINE_bool(breakdown, false, "split the point-to-plane pull at the truth by region");
 DEFINE_bool(information, false, "print the LiDAR's position information at the truth per scan");
+DEFINE_double(start_offset, 0.0,
+              "m: each registration starts this far from the truth along the body's x axis, "
+              "so the offsets show where the LiDAR pulls a wrong pose (0: from the truth)");
 DEFINE_double(max_tilt_bias_deg, -1.0,
               ">= 0: exit 1 if the mean roll or pitch offset exceeds this (a regression gate)");
 
@@ -216,7 +219,7 @@ int Run() {
         PrintPositionInformation(estimator, scan.body, map, T_true,
                                  config.odometry.degeneracy.epsilon);
       }
-      Eigen::Isometry3d T = T_true;
+      Eigen::Isometry3d T = T_true * Eigen::Translation3d(FLAGS_start_offset, 0.0, 0.0);
       const lio::SolveReport r = estimator.RegisterAt(scan.body, map, 10, &T);
       const Eigen::Isometry3d D = T_true.inverse() * T;
       Eigen::Matrix<double, 6, 1> row;

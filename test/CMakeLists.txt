@@ -93,6 +93,14 @@ if(TARGET ealio_registration_bias AND EALIO_BUILD_APPS)
   set_tests_properties(registration_information_quick PROPERTIES LABELS suite TIMEOUT 600
     FIXTURES_REQUIRED suite_demo
     PASS_REGULAR_EXPRESSION "position information [0-9]+ [0-9]+ [0-9]+ m\\^-2, weakest along")
+  # --start_offset: on the demo's structured scene a registration started 10 cm off along x
+  # comes back to within 2 cm of the truth on average (in a uniform bore it would not).
+  add_test(NAME registration_restoring_quick
+    COMMAND ealio_registration_bias --sequence ${PROJECT_BINARY_DIR}/test_data/suite/demo_seed1
+      --config ${PROJECT_SOURCE_DIR}/config/sim_avia.yaml --start 30 --every 10 --start_offset 0.1)
+  set_tests_properties(registration_restoring_quick PROPERTIES LABELS suite TIMEOUT 600
+    FIXTURES_REQUIRED suite_demo
+    PASS_REGULAR_EXPRESSION "mean over [0-9]+ scans: rotation [-+0-9. ]+ deg, translation [+-]0\\.0[01]")
 endif()
 
 # The long-run gate (docs/long_run.md): three minutes of the demo loop streamed into Odometry
