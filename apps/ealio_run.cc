@@ -2,6 +2,7 @@
 //
 //   ealio_run --bag B [--config C] --out DIR [--mode full] [--start S --duration D]
 //             [--frame imu|lidar|gt] [--write_bag] [--lidar_topic T] [--imu_topic T]
+//             [--map_poses ground_truth.tum]
 //
 //   ealio_run --clouds DIR [--imu_csv F] --config C --out DIR ...   (io/cloud_folder.h; without
 //             an IMU the odometry runs the LiDAR alone, lio/constant_velocity.h)
@@ -38,11 +39,13 @@
 #include <gflags/gflags.h>
 
 #include "apps/flags.h"
+#include "eval/pose_track.h"
 #include "io/bag_reader.h"
 #include "io/bag_writer.h"
 #include "io/cloud_folder.h"
 #include "io/config_dir.h"
 #include "io/io_error.h"
+#include "io/trajectory.h"
 #include "lio/config.h"
 #include "lio/config_inference.h"
 #include "lio/config_writer.h"
@@ -66,6 +69,9 @@ DEFINE_double(duration, -1.0, "seconds to process (default: the config's; 0 = to
 DEFINE_int32(window_size, 0, "sliding-window states (default: the config's)");
 DEFINE_int32(threads, 0, "threads per scan, 0 = every core (default: the config's threads)");
 DEFINE_string(frame, "imu", "frame of trajectory.tum: imu, lidar or gt (extrinsics.imu_gt)");
+DEFINE_string(map_poses, "",
+              "lay the map at these poses (TUM, of the ground truth's frame, extrinsics.imu_gt) "
+              "instead of at the estimates: the registration's error apart from the map's");
 DEFINE_bool(write_bag, false, "also write the estimate as nav_msgs/Odometry to DIR/odometry.bag");
 DEFINE_string(progress, "auto",
               "a progress line on stderr: auto (only when stderr is a terminal), true, false");
@@ -112,6 +118,7 @@ struct Args {
   ealio::lio::ResolvedConfig resolved;  // config_used.yaml
   ealio::lio::Config config;
   Eigen::Isometry3d T_imu_out = Eigen::Isometry3d::Identity();
+  std::shared_ptr<const std::vector<ealio::StampedPose>> map_poses;  // --map_poses, or null
 };
 
 bool FlagGiven(const char* name) { return !gflags::GetCommandLineFlagInfoOrDie(name).is_default; }
@@ -203,7 +210,30 @@ Args ParseArgs() {
   } else if (FLAGS_frame != "imu") {
     throw std::invalid_argument("--frame must be imu, lidar or gt, not '" + FLAGS_frame + "'");
   }
+  if (!FLAGS_map_poses.empty()) {
+    a.map_poses = std::make_shared<const std::vector<ealio::StampedPose>>(
+        ealio::io::ReadTum(FLAGS_map_poses));
+    if (a.map_poses->size() < 2) {
+      throw std::invalid_argument("--map_poses: " + FLAGS_map_poses + " holds fewer than 2 poses");
+    }
+  }
   return a;
+}
+
+// --map_poses as the odometry's pose source: the file's poses are of the ground truth's frame
+// (the IMU's where the config has no extrinsics.imu_gt), interpolated to the scan's time.
+ealio::lio::Odometry::PoseSource MapPoseSource(const Args& a) {
+  auto track = std::make_shared<ealio::eval::PoseTrack>(*a.map_poses);
+  const Eigen::Isometry3d T_gt_imu =
+      a.config.has_imu_gt ? a.config.T_imu_gt.inverse() : Eigen::Isometry3d::Identity();
+  return [poses = a.map_poses, track, T_gt_imu](double t) -> std::optional<Eigen::Isometry3d> {
+    if (!(t >= track->start_time() && t <= track->end_time())) return std::nullopt;
+    const ealio::StampedPose p = track->At(t);
+    Eigen::Isometry3d T_world_gt = Eigen::Isometry3d::Identity();
+    T_world_gt.linear() = p.q.toRotationMatrix();
+    T_world_gt.translation() = p.p;
+    return T_world_gt * T_gt_imu;
+  };
 }
 
 // stderr as a person reads it: the progress line is drawn only on a terminal (in a log file
@@ -468,6 +498,7 @@ int main(int argc, char** argv) {
   }
   try {  // the modules' own checks of their parameters, which the config's ranges cover
     odometry = std::make_unique<ealio::lio::Odometry>(args.config.odometry);
+    if (args.map_poses) odometry->SetMapPoses(MapPoseSource(args));
   } catch (const std::exception& e) {
     std::cerr << "ealio_run: " << (FLAGS_config.empty() ? "config_used.yaml" : FLAGS_config) << ": "
               << e.what() << "\n";
@@ -485,7 +516,8 @@ int main(int argc, char** argv) {
                              ealio::lio::ToString(args.config.odometry.estimator.mode),
                              FLAGS_frame,
                              args.config.odometry.estimator.window_size,
-                             args.resolved.InferredKeys()};
+                             args.resolved.InferredKeys(),
+                             FLAGS_map_poses};
     writer = std::make_unique<ealio::lio::RunWriter>(FLAGS_out, info, args.T_imu_out);
     writer->WriteConfigUsed(args.resolved.yaml);
     for (size_t i = 0; i < args.resolved.warnings.size(); ++i) writer->CountWarning();

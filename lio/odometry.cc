@@ -355,13 +355,20 @@ std::vector<Eigen::Vector3d> UndistortedPoints(const LidarScan& scan, const Moti
                     : UndistortScan(scan, motion, T_imu_lidar, pool);
 }
 
-// The scan's points in the world frame at the state's pose.
-std::vector<Eigen::Vector3d> WorldPoints(const BodyScan& body, const NavState& state) {
-  const Eigen::Matrix3d R = state.q_world_imu.toRotationMatrix();
+// The scan's points in the world frame at the pose T_world_body.
+std::vector<Eigen::Vector3d> WorldPoints(const BodyScan& body, const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3d R = T.linear();
   std::vector<Eigen::Vector3d> points_world;
   points_world.reserve(body.points.size());
-  for (const Eigen::Vector3d& p : body.points) points_world.push_back(R * p + state.p_world_imu);
+  for (const Eigen::Vector3d& p : body.points) points_world.push_back(R * p + T.translation());
   return points_world;
+}
+
+Eigen::Isometry3d PoseOf(const NavState& state) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = state.q_world_imu.toRotationMatrix();
+  T.translation() = state.p_world_imu;
+  return T;
 }
 
 }  // namespace
@@ -472,7 +479,7 @@ Estimate Odometry::ProcessLidarOnlyScan(const LidarScan& scan) {
                          "too few LiDAR correspondences; constant-velocity prediction only");
   }
   AssessAndUpdateMap(report, report.lidar_used, prepared.body, 0.0, &e);
-  if (coarse_ && e.inserted) coarse_->Insert(WorldPoints(prepared.body, e.state));
+  if (coarse_ && e.inserted) coarse_->Insert(WorldPoints(prepared.body, MapPose(e.time, e.state)));
   e.timings.total = MsSince(t_start);
   return e;
 }
@@ -573,9 +580,18 @@ int Odometry::WithholdDependentPoints(const BodyScan& body, const Eigen::Matrix3
   return withheld;
 }
 
+Eigen::Isometry3d Odometry::MapPose(double time, const NavState& state) {
+  if (!map_poses_) return PoseOf(state);
+  const std::optional<Eigen::Isometry3d> T_source_body = map_poses_(time);
+  if (!T_source_body) throw OdometryError(AtTime(time) + "the map poses hold no pose at this scan");
+  if (!T_world_source_) T_world_source_ = PoseOf(state) * T_source_body->inverse();
+  return *T_world_source_ * *T_source_body;
+}
+
 void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
-  const Eigen::Matrix3d R = e->state.q_world_imu.toRotationMatrix();
-  std::vector<Eigen::Vector3d> points_world = WorldPoints(body, e->state);
+  const Eigen::Isometry3d T_world_body = MapPose(body.time, e->state);
+  const Eigen::Matrix3d R = T_world_body.linear();
+  std::vector<Eigen::Vector3d> points_world = WorldPoints(body, T_world_body);
 
   const bool aware = params_.map_update.mode == degeneracy::MapUpdateMode::kDegeneracyAware;
   mapping::InsertStats stats;

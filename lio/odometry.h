@@ -88,6 +88,14 @@ class Odometry {
 
   // Estimates go to the callback if one is set, else they queue for Poll().
   void SetCallback(Callback callback) { callback_ = std::move(callback); }
+  // The body (IMU) pose at a time in the source's own world frame; nullopt where it has none.
+  using PoseSource = std::function<std::optional<Eigen::Isometry3d>(double time)>;
+  // Lays the map at the poses `source` gives instead of at the estimates: it separates what
+  // the registration does from what the map it lays does (with the ground truth), or maps
+  // with poses known from elsewhere. The source's world is tied to the estimator's at the
+  // first scan laid; the registration, the gate and the estimates are computed as always. A
+  // scan the source has no pose for throws OdometryError.
+  void SetMapPoses(PoseSource source) { map_poses_ = std::move(source); }
   std::vector<Estimate> Poll();
 
   // Measurements in time order per sensor. Out-of-order or non-finite samples are dropped
@@ -134,6 +142,8 @@ class Odometry {
                           double hessian_ms, Estimate* e);
   std::vector<ImuSample> ImuCovering(double t0, double t1, std::vector<std::string>* warnings);
   void UpdateMap(const BodyScan& body, Estimate* estimate);
+  // The pose a scan at `time` estimated at `state` is laid into the map at (SetMapPoses).
+  Eigen::Isometry3d MapPose(double time, const NavState& state);
   // The accelerometer noise shape of the next interval from `start` (ImuTrustParams).
   AccNoiseShape ImuTrustShape(const NavState& start) const;
   // imu_trust.bias_hold_sigma: the weak directions in the body frame at `start`, along which
@@ -201,6 +211,8 @@ class Odometry {
   std::vector<std::string> pending_warnings_;
   std::vector<Estimate> queue_;
   Callback callback_;
+  PoseSource map_poses_;
+  std::optional<Eigen::Isometry3d> T_world_source_;  // the map poses' world in the estimator's
 };
 
 }  // namespace ealio::lio

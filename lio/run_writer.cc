@@ -239,6 +239,7 @@ void RunWriter::WriteSummary(const std::string& status, const std::vector<std::s
     << "]"
     << ",\n  \"mode\": " << JsonString(info_.mode)
     << ",\n  \"trajectory_frame\": " << JsonString(info_.frame)
+    << (info_.map_poses.empty() ? "" : ",\n  \"map_poses\": " + JsonString(info_.map_poses))
     << ",\n  \"window_size\": " << info_.window_size << ",\n  \"scans\": " << totals_.size()
     << ",\n  \"duration_s\": " << Fixed(duration) << ",\n  \"gated_scans\": " << gated_
     << ",\n  \"forced_inserts\": " << forced_ << ",\n  \"imu_only_scans\": " << imu_only_

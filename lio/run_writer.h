@@ -30,6 +30,7 @@ struct RunInfo {
   std::string frame;  // the frame trajectory.tum is of: imu, lidar or gt
   int window_size = 1;
   std::vector<std::string> inferred;  // the config keys read off the bag (config_used.yaml)
+  std::string map_poses;  // the file the map was laid at the poses of (empty: the estimates)
 };
 
 class RunWriter {

@@ -110,7 +110,8 @@ class Node {
                               lio::ToString(config_.odometry.estimator.mode),
                               "imu",
                               config_.odometry.estimator.window_size,
-                              {}};
+                              {},
+                              ""};
       writer_ = std::make_unique<lio::RunWriter>(options_.out, info, Eigen::Isometry3d::Identity());
     }
     odometry_.SetCallback([this](const lio::Estimate& e) { OnEstimate(e); });

@@ -149,6 +149,43 @@ CommandResult RunShortDemo(const std::string& name, const std::string& extra,
                 " --out " + out + " --progress=false " + extra);
 }
 
+// --map_poses lays the map at a file's poses (here the ground truth) and summary.json says so.
+TEST(EalioRun, MapPosesAreRecordedInTheSummary) {
+  std::string out;
+  const std::string truth = lio::testing::ShortDemoSequence().output.ground_truth;
+  const CommandResult r = RunShortDemo("mapposes", "--map_poses " + truth, &out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(ReadText(out + "/summary.json").find("\"map_poses\": \"" + truth + "\""),
+            std::string::npos);
+  fs::remove_all(out);
+}
+
+// A map poses file that is missing, or that ends before the bag, is an error that says so; the
+// second stops the run at the first scan without a pose and keeps what came before.
+TEST(EalioRun, MapPosesThatDoNotCoverTheBagAreAnError) {
+  std::string out;
+  CommandResult r = RunShortDemo("mapposes_missing", "--map_poses /nonexistent.tum", &out);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent.tum"), std::string::npos) << r.output;
+  fs::remove_all(out);
+
+  const auto& truth = lio::testing::ShortDemoSequence().ground_truth;
+  std::vector<StampedPose> first;
+  for (const StampedPose& p : truth) {
+    if (p.time < truth.front().time + 4.0) first.push_back(p);
+  }
+  const std::string dir = TempDir("mapposes_short_tum");
+  fs::create_directories(dir);
+  io::WriteTum(dir + "/first.tum", first);
+  r = RunShortDemo("mapposes_short", "--map_poses " + dir + "/first.tum", &out);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the map poses hold no pose"), std::string::npos) << r.output;
+  EXPECT_NE(ReadText(out + "/summary.json").find("\"status\": \"error"), std::string::npos);
+  EXPECT_GE(io::ReadTum(out + "/trajectory.tum").size(), 10u);
+  fs::remove_all(out);
+  fs::remove_all(dir);
+}
+
 // A run that estimates nothing is not "completed": it exits 3 and says why the odometry
 // never started (the still start skipped, too little data, a window past the end).
 TEST(EalioRun, ARunWithoutScansFailsAndSaysWhy) {

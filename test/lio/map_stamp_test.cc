@@ -26,7 +26,7 @@ TEST(MapStamps, EveryMapPointCarriesTheEndTimeOfAnInsertingScan) {
   const std::string dir =
       std::string(EALIO_BINARY_DIR) + "/test_data/map_stamps_" + std::to_string(::getpid());
   Odometry odometry(config.odometry);
-  RunWriter writer(dir, RunInfo{seq.output.bag, "sim_avia.yaml", "full", "imu", 1, {}},
+  RunWriter writer(dir, RunInfo{seq.output.bag, "sim_avia.yaml", "full", "imu", 1, {}, ""},
                    Eigen::Isometry3d::Identity());
   std::uint32_t touched = 0;
   int out_of_step = 0;

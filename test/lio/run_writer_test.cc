@@ -60,7 +60,7 @@ TEST(RunWriter, RecordsRestartsAndTheState) {
   const std::string dir =
       std::string(EALIO_BINARY_DIR) + "/test_data/run_writer_" + std::to_string(::getpid());
   {
-    RunWriter writer(dir, RunInfo{"b.bag", "c.yaml", "full", "imu", 1, {}},
+    RunWriter writer(dir, RunInfo{"b.bag", "c.yaml", "full", "imu", 1, {}, ""},
                      Eigen::Isometry3d::Identity());
     Estimate a;
     a.time = 10.0;
@@ -104,7 +104,7 @@ std::string FreshDir(const std::string& name) {
   return dir;
 }
 
-const RunInfo kInfo{"b.bag", "c.yaml", "full", "imu", 1, {}};
+const RunInfo kInfo{"b.bag", "c.yaml", "full", "imu", 1, {}, ""};
 
 // Two runs into one folder would interleave their lines: the second is refused before it
 // touches a file, and the folder is free again once the first is done.
