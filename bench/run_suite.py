@@ -17,10 +17,13 @@ iG-LIO and EA-LIO papers do on BotanicGarden), and writes into the results folde
   bench/run_suite.py [--suite default] [--modes baseline,angle,full] [--repeat 5]
                      [--build build] [--cache ./ealio_suite_data] [--out ./ealio_suite_results]
                      [--sensor avia|vlp16|mid360|avia+vlp16] [--quick] [--all-repeats]
+                     [--map-at-truth]
 --quick runs the short demo sequence once per mode (the CI smoke). --sensor replaces every
 sequence's sensor (same scene, motion, seed and duration) and runs the shipped config that
 fits it (SENSOR_CONFIGS); the trajectory is then written in the config's ground-truth frame
-(ealio_run --frame gt), the frame of the simulated ground truth.
+(ealio_run --frame gt), the frame of the simulated ground truth. --map-at-truth lays every
+run's map at the sequence's ground truth (ealio_run --map_poses): the registration's error
+without the error of the map the odometry lays itself (machine.txt says so).
 ealio is deterministic, so once two runs of a mode give byte-identical trajectories the
 remaining repeats would too: they are counted, not run (results.json says how many ran), which
 keeps the whole suite at R = 5 within 30 minutes on 2 cores. --all-repeats runs every one; a
@@ -67,6 +70,8 @@ def parse_args():
     p.add_argument("--threads", type=int, default=-1,
                    help="ealio_run --threads (-1: the config's; 0: every core it may run on)")
     p.add_argument("--quick", action="store_true", help="the demo sequence, once per mode")
+    p.add_argument("--map-at-truth", action="store_true",
+                   help="lay each run's map at the ground truth (ealio_run --map_poses)")
     p.add_argument("--all-repeats", action="store_true",
                    help="run every repeat even after two identical runs")
     return p.parse_args()
@@ -122,6 +127,8 @@ def run_mode(args, data, run_dir, mode, log):
         cmd.append("--frame=gt")
     if args.threads >= 0:
         cmd.append("--threads=%d" % args.threads)
+    if args.map_at_truth:
+        cmd.append("--map_poses=" + os.path.join(data, "ground_truth.tum"))
     if args.pin >= 0:
         cmd = ["taskset", "-c", str(args.pin)] + cmd
     wall, rss, code = run(cmd, log, accept=(0, EXIT_DEGRADED))
@@ -132,6 +139,8 @@ def run_mode(args, data, run_dir, mode, log):
         ape = json.load(f)["ape_trans"]
     with open(os.path.join(run_dir, "summary.json")) as f:
         summary = json.load(f)
+    if args.map_at_truth and "map_poses" not in summary:
+        sys.exit("run_suite: %s did not lay its map at the ground truth" % run_dir)
     result = {"rmse": ape["rmse"], "max": ape["max"], "mean": ape["mean"], "wall_s": wall,
               "peak_rss_mb": rss, "summary": summary, "trajectory": trajectory_bytes(run_dir),
               "degraded": code == EXIT_DEGRADED}
@@ -226,8 +235,11 @@ def machine_line(args):
     pin = "ealio_run pinned to core %d" % args.pin if args.pin >= 0 else "unpinned"
     threads = ("config's threads" if args.threads < 0 else
                "--threads=%d" % args.threads)
-    return "%s, %d cores, %s, %s build, %s, %s" % (cpu, os.cpu_count(), cxx, build_type, pin,
+    line = "%s, %d cores, %s, %s build, %s, %s" % (cpu, os.cpu_count(), cxx, build_type, pin,
                                                   threads)
+    if args.map_at_truth:
+        line += ", the map laid at the ground truth (ealio_run --map_poses)"
+    return line
 
 
 def main():

@@ -75,6 +75,13 @@ if(EALIO_BUILD_APPS)
       --build ${PROJECT_BINARY_DIR} --cache ${PROJECT_BINARY_DIR}/test_data/suite
       --out ${CMAKE_CURRENT_BINARY_DIR}/suite_quick_vlp16)
   set_tests_properties(suite_runner_quick_vlp16 PROPERTIES LABELS suite TIMEOUT 900)
+  # The map laid at the ground truth (ealio_run --map_poses); the runner checks every run did.
+  add_test(NAME suite_runner_quick_true_map
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/run_suite.py --quick --modes baseline
+      --map-at-truth --build ${PROJECT_BINARY_DIR} --cache ${PROJECT_BINARY_DIR}/test_data/suite
+      --out ${CMAKE_CURRENT_BINARY_DIR}/suite_quick_true_map)
+  set_tests_properties(suite_runner_quick_true_map PROPERTIES LABELS suite TIMEOUT 900
+    FIXTURES_REQUIRED suite_demo)
 endif()
 
 # The Avia's registration stays unbiased at the true poses of the demo (docs/results.md, the
