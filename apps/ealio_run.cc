@@ -228,11 +228,7 @@ ealio::lio::Odometry::PoseSource MapPoseSource(const Args& a) {
       a.config.has_imu_gt ? a.config.T_imu_gt.inverse() : Eigen::Isometry3d::Identity();
   return [poses = a.map_poses, track, T_gt_imu](double t) -> std::optional<Eigen::Isometry3d> {
     if (!(t >= track->start_time() && t <= track->end_time())) return std::nullopt;
-    const ealio::StampedPose p = track->At(t);
-    Eigen::Isometry3d T_world_gt = Eigen::Isometry3d::Identity();
-    T_world_gt.linear() = p.q.toRotationMatrix();
-    T_world_gt.translation() = p.p;
-    return T_world_gt * T_gt_imu;
+    return track->At(t).Transform() * T_gt_imu;
   };
 }
 

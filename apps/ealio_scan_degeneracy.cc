@@ -85,13 +85,6 @@ std::vector<Eigen::Vector3d> ReadPoints(const std::string& path, double fov_deg)
   return points;
 }
 
-Eigen::Isometry3d ToIsometry(const ealio::StampedPose& pose) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = pose.q.normalized().toRotationMatrix();
-  T.translation() = pose.p;
-  return T;
-}
-
 // p5 / median / p95 / max (nearest rank) as JSON; an unconstrained block's infinite kappa is
 // null, as in the other JSON files the tools write.
 std::string Distribution(std::vector<double> v) {
@@ -170,7 +163,7 @@ int Run() {
   Summary summary;
   for (size_t i = 0; i < clouds.size(); ++i) {
     const lio::PoseDegeneracyResult r =
-        scorer.Add(poses[i].time, ReadPoints(clouds[i], FLAGS_fov_deg), ToIsometry(poses[i]));
+        scorer.Add(poses[i].time, ReadPoints(clouds[i], FLAGS_fov_deg), poses[i].Transform());
     const bool gated = r.assessed && !gate.FrameAccepted(r.assessment);
     summary.Add(r, gated);
     char head[160];

@@ -66,11 +66,7 @@ using ealio::StampedPose;
 
 // T_world_gt at time t of the ground truth (its first or last pose outside its span).
 Eigen::Isometry3d PoseAt(ealio::eval::PoseTrack* truth, double t) {
-  const StampedPose p = truth->At(std::clamp(t, truth->start_time(), truth->end_time()));
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = p.q.normalized().toRotationMatrix();
-  T.translation() = p.p;
-  return T;
+  return truth->At(std::clamp(t, truth->start_time(), truth->end_time())).Transform();
 }
 
 // The scan's points moved to the LiDAR frame at its end by the true motion.

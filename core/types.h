@@ -39,6 +39,14 @@ struct StampedPose {
   double time = 0.0;
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
+
+  // The transform (q normalised).
+  Eigen::Isometry3d Transform() const {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = q.normalized().toRotationMatrix();
+    T.translation() = p;
+    return T;
+  }
 };
 
 // The navigation state of the paper's Sec. III-A: X = [R, p, v, b_a, b_g] of the IMU in
@@ -50,6 +58,14 @@ struct NavState {
   Eigen::Vector3d v_world = Eigen::Vector3d::Zero();
   Eigen::Vector3d bias_acc = Eigen::Vector3d::Zero();
   Eigen::Vector3d bias_gyro = Eigen::Vector3d::Zero();
+
+  // T_world_imu.
+  Eigen::Isometry3d Pose() const {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = q_world_imu.toRotationMatrix();
+    T.translation() = p_world_imu;
+    return T;
+  }
 };
 
 }  // namespace ealio

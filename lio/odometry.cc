@@ -364,13 +364,6 @@ std::vector<Eigen::Vector3d> WorldPoints(const BodyScan& body, const Eigen::Isom
   return points_world;
 }
 
-Eigen::Isometry3d PoseOf(const NavState& state) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = state.q_world_imu.toRotationMatrix();
-  T.translation() = state.p_world_imu;
-  return T;
-}
-
 }  // namespace
 
 Estimate Odometry::ProcessScan(const LidarScan& scan) {
@@ -556,10 +549,7 @@ void Odometry::UpdateImuTrust(const SolveReport& report) {
 }
 
 SolveReport Odometry::TermsAtPrediction(const BodyScan& body, const NavState& predicted) const {
-  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-  T_world_body.linear() = predicted.q_world_imu.toRotationMatrix();
-  T_world_body.translation() = predicted.p_world_imu;
-  return estimator_.LidarTermsAt(body, map_, T_world_body);
+  return estimator_.LidarTermsAt(body, map_, predicted.Pose());
 }
 
 int Odometry::WithholdDependentPoints(const BodyScan& body, const Eigen::Matrix3d& R,
@@ -581,10 +571,10 @@ int Odometry::WithholdDependentPoints(const BodyScan& body, const Eigen::Matrix3
 }
 
 Eigen::Isometry3d Odometry::MapPose(double time, const NavState& state) {
-  if (!map_poses_) return PoseOf(state);
+  if (!map_poses_) return state.Pose();
   const std::optional<Eigen::Isometry3d> T_source_body = map_poses_(time);
   if (!T_source_body) throw OdometryError(AtTime(time) + "the map poses hold no pose at this scan");
-  if (!T_world_source_) T_world_source_ = PoseOf(state) * T_source_body->inverse();
+  if (!T_world_source_) T_world_source_ = state.Pose() * T_source_body->inverse();
   return *T_world_source_ * *T_source_body;
 }
 

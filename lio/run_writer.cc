@@ -173,10 +173,7 @@ std::string RunWriter::CsvRow(const Estimate& e) {
 }
 
 void RunWriter::Add(const Estimate& e) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = e.state.q_world_imu.toRotationMatrix();
-  T.translation() = e.state.p_world_imu;
-  const Eigen::Isometry3d T_out = T * T_imu_out_;
+  const Eigen::Isometry3d T_out = e.state.Pose() * T_imu_out_;
   trajectory_.Append({e.time, Eigen::Quaterniond(T_out.linear()), T_out.translation()});
   scans_ << CsvRow(e) << '\n' << std::flush;
   if (!scans_) throw io::IoError(io::IoErrorCode::kWriteFailed, dir_ + "/scans.csv: write failed");

@@ -13,13 +13,6 @@
 namespace ealio::lio {
 namespace {
 
-Eigen::Isometry3d PoseOf(const NavState& s) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = s.q_world_imu.toRotationMatrix();
-  T.translation() = s.p_world_imu;
-  return T;
-}
-
 struct MapPosesRun {
   std::vector<Estimate> estimates;
   std::size_t map_points = 0;
@@ -36,7 +29,7 @@ MapPosesRun RunDemo(const Odometry::PoseSource& source, Config config = testing:
 Odometry::PoseSource EstimatesAsSource(const std::vector<Estimate>& estimates,
                                        const Eigen::Isometry3d& G) {
   std::map<double, Eigen::Isometry3d> poses;
-  for (const Estimate& e : estimates) poses[e.time] = G * PoseOf(e.state);
+  for (const Estimate& e : estimates) poses[e.time] = G * e.state.Pose();
   return [poses](double t) -> std::optional<Eigen::Isometry3d> {
     const auto it = poses.find(t);
     if (it == poses.end()) return std::nullopt;
@@ -74,7 +67,7 @@ TEST(MapPoses, TheMapIsLaidAtTheSourcesPoses) {
   config.odometry.keep_scan_points = true;
   const MapPosesRun plain = RunDemo(nullptr, config);
   const double t_first = plain.estimates.front().time;
-  const Eigen::Isometry3d T_first = PoseOf(plain.estimates.front().state);
+  const Eigen::Isometry3d T_first = plain.estimates.front().state.Pose();
   const Eigen::Isometry3d far = Eigen::Translation3d(200.0, 0.0, 0.0) * T_first;
   Odometry odometry(config.odometry);
   odometry.SetMapPoses([&](double t) { return t == t_first ? T_first : far; });
