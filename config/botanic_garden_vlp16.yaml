@@ -72,11 +72,14 @@ map:
   voxel_size: 0.5                # m
   capacity: 200000               # voxels held at most (LRU eviction beyond)
   num_buckets: 4194304           # hash buckets; a collision replaces the old voxel
-  max_points_per_voxel: 20       # points a voxel keeps; a full voxel no longer changes
+  max_points_per_voxel: 20       # points a voxel keeps; then only replace_range_ratio changes it
   min_points_for_covariance: 6   # points before a voxel has a plane and a covariance
   min_point_spacing: 0.0         # m; a point this close to one its voxel holds is not added
                                  # (0: every point until the voxel is full). Measured on a
                                  # Livox, not kept for ring scans: docs/results.md
+  replace_range_ratio: 0.0       # a full voxel trades its farthest-measured point for one measured
+                                 # from at most 1/this of that range (0: off; measured at 2,
+                                 # not kept: docs/results.md)
 
 correspondence:
   gicp_rule: first_valid         # first_valid | nearest_mean

@@ -120,6 +120,7 @@ void ReadMapping(YamlReader& r, OdometryParams* p) {
   r.Read("map.max_points_per_voxel", &p->map.max_points_per_voxel);
   r.Read("map.min_points_for_covariance", &p->map.min_points_for_covariance);
   r.Read("map.min_point_spacing", &p->map.min_point_spacing);
+  r.Read("map.replace_range_ratio", &p->map.replace_range_ratio);
   std::string rule;
   if (r.ReadChoice("correspondence.gicp_rule", {"first_valid", "nearest_mean"}, &rule)) {
     p->correspondence.gicp_rule = rule == "first_valid" ? mapping::GicpTargetRule::kFirstValid
@@ -341,6 +342,9 @@ void CheckMappingRanges(const RangeCheck& k, const OdometryParams& p) {
   k.AtLeast("map.max_points_per_voxel", p.map.max_points_per_voxel, 1);
   k.AtLeast("map.min_points_for_covariance", p.map.min_points_for_covariance, 3);
   k.AtLeast("map.min_point_spacing", p.map.min_point_spacing, 0.0);
+  if (p.map.replace_range_ratio != 0.0) {
+    k.AtLeast("map.replace_range_ratio", p.map.replace_range_ratio, 1.0);
+  }
   k.Within("correspondence.plane_k", p.correspondence.plane_k, 3, mapping::kMaxPlaneNeighbors);
   k.Positive("correspondence.plane_radius", p.correspondence.plane_radius);
   k.Positive("correspondence.plane_max_residual", p.correspondence.plane_max_residual);

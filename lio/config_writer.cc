@@ -91,6 +91,7 @@ void WriteMapping(const OdometryParams& p, Writer* w) {
   w->Put("map.max_points_per_voxel", p.map.max_points_per_voxel);
   w->Put("map.min_points_for_covariance", p.map.min_points_for_covariance);
   w->Put("map.min_point_spacing", p.map.min_point_spacing);
+  w->Put("map.replace_range_ratio", p.map.replace_range_ratio);
   w->Choice("correspondence.gicp_rule",
             p.correspondence.gicp_rule == mapping::GicpTargetRule::kFirstValid ? "first_valid"
                                                                                : "nearest_mean");

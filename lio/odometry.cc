@@ -582,11 +582,13 @@ void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
   const Eigen::Isometry3d T_world_body = MapPose(body.time, e->state);
   const Eigen::Matrix3d R = T_world_body.linear();
   std::vector<Eigen::Vector3d> points_world = WorldPoints(body, T_world_body);
+  // Where the LiDAR measured from: a full voxel may trade a farther-measured point for these.
+  const Eigen::Vector3d origin = T_world_body * params_.T_imu_lidar.translation();
 
   const bool aware = params_.map_update.mode == degeneracy::MapUpdateMode::kDegeneracyAware;
   mapping::InsertStats stats;
   if (!aware) {
-    stats = map_.Insert(points_world);
+    stats = map_.Insert(points_world, origin);
   } else {
     // A scan without an assessment (the bootstrap) or forced past the gate enters at the
     // lowest confidence the gate accepts: at 1.0 its voxels would be protected from every
@@ -605,7 +607,7 @@ void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
       e->degeneracy.points_withheld = WithholdDependentPoints(
           body, R, policy_.WeakDirections(e->degeneracy.assessment), &points_world);
     }
-    stats = map_.Insert(points_world, [&](const mapping::Voxel* v) {
+    stats = map_.Insert(points_world, origin, [&](const mapping::Voxel* v) {
       const auto verdict =
           policy_.Decide(v ? std::optional<double>(v->confidence) : std::nullopt, score);
       mapping::VoxelDecision d;
@@ -616,7 +618,7 @@ void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
       return d;
     });
   }
-  e->inserted = stats.points_added > 0;
+  e->inserted = stats.points_added + stats.points_replacing > 0;
   e->degeneracy.voxels_created = stats.created;
   e->degeneracy.voxels_updated = stats.updated;
   e->degeneracy.voxels_replaced = stats.replaced;

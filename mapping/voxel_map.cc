@@ -25,6 +25,10 @@ void Validate(const VoxelMapParams& p) {
   Require(static_cast<long long>(p.capacity) * p.max_points_per_voxel <=
               std::numeric_limits<std::int32_t>::max(),
           "capacity * max_points_per_voxel exceeds 2^31 points");
+  Require(std::isfinite(p.replace_range_ratio) &&
+              (p.replace_range_ratio == 0.0 || p.replace_range_ratio >= 1.0),
+          "replace_range_ratio must be 0 (off) or at least 1, got " +
+              std::to_string(p.replace_range_ratio));
   Require(p.min_points_for_covariance >= 3 && p.min_points_for_covariance <= p.max_points_per_voxel,
           "min_points_for_covariance must be in [3, max_points_per_voxel], got " +
               std::to_string(p.min_points_for_covariance));
@@ -47,6 +51,7 @@ VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
   voxels_.reserve(capacity);
   point_pool_.reserve(capacity * params_.max_points_per_voxel);
   stamp_pool_.reserve(capacity * params_.max_points_per_voxel);
+  if (KeepsRanges()) range_pool_.reserve(capacity * params_.max_points_per_voxel);
   slot_keys_.reserve(capacity);
   slot_counts_.reserve(capacity);
   lru_prev_.reserve(capacity);
@@ -63,6 +68,7 @@ int VoxelMap::AddSlot() {
   voxels_.emplace_back();
   point_pool_.resize(points * params_.max_points_per_voxel);
   stamp_pool_.resize(points * params_.max_points_per_voxel);
+  if (KeepsRanges()) range_pool_.resize(points * params_.max_points_per_voxel);
   slot_keys_.emplace_back();
   slot_counts_.push_back(0);
   lru_prev_.push_back(-1);
@@ -100,6 +106,24 @@ InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world) {
 
 InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
                              const VoxelDecider& decide) {
+  return InsertFrom(points_world, nullptr, decide);
+}
+
+InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
+                             const Eigen::Vector3d& origin) {
+  return Insert(points_world, origin, [](const Voxel* existing) {
+    return VoxelDecision{VoxelDecision::Action::kInsert, existing ? existing->confidence : 1.0};
+  });
+}
+
+InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
+                             const Eigen::Vector3d& origin, const VoxelDecider& decide) {
+  if (!origin.allFinite()) throw MappingError("VoxelMap::Insert: the origin is not finite");
+  return InsertFrom(points_world, &origin, decide);
+}
+
+InsertStats VoxelMap::InsertFrom(const std::vector<Eigen::Vector3d>& points_world,
+                                 const Eigen::Vector3d* origin, const VoxelDecider& decide) {
   if (!decide) throw MappingError("VoxelMap::Insert: the decider is empty");
   ++insert_calls_;
   InsertStats stats;
@@ -141,7 +165,7 @@ InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
     } else {
       slot = AcquireSlot(key, bucket, &stats);
     }
-    AddPoints(slot, begin, end, points_world, &stats);
+    AddPoints(slot, begin, end, points_world, origin, &stats);
     voxels_[slot].confidence = decision.confidence;
     voxels_[slot].last_used = insert_calls_;
     PushFront(slot);
@@ -188,35 +212,85 @@ void VoxelMap::ResetVoxel(int slot, const VoxelKey& key) {
 }
 
 void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::Vector3d>& points,
-                         InsertStats* stats) {
+                         const Eigen::Vector3d* origin, InsertStats* stats) {
   Voxel& v = voxels_[slot];
   Eigen::Vector3f* offsets = PointsOf(slot);
   std::uint32_t* stamps = StampsOf(slot);
+  // Without an origin a point's range is unknown: it is never replaced and never replaces.
+  const bool ranged = KeepsRanges() && origin != nullptr;
   const int before = v.num_points;
+  int replaced = 0;
   for (int j = begin; j < end; ++j) {
-    if (v.full()) {
+    const Eigen::Vector3d& p = points[scratch_[j].second];
+    if (v.full() && !ranged) {
       stats->points_capped += end - j;
       break;
     }
-    const Eigen::Vector3d& p = points[scratch_[j].second];
     const Eigen::Vector3f offset = (p - v.center).cast<float>();
     if (Crowded(offsets, v.num_points, offset)) {
       ++stats->points_crowded;
       continue;
     }
+    const float range =
+        ranged ? static_cast<float>((p - *origin).norm()) : std::numeric_limits<float>::infinity();
+    if (v.full()) {
+      if (ReplaceFarthest(slot, offset, range)) {
+        ++replaced;
+      } else {
+        ++stats->points_capped;
+      }
+      continue;
+    }
     offsets[v.num_points] = offset;
     stamps[v.num_points] = stamps_;
+    if (KeepsRanges()) RangesOf(slot)[v.num_points] = range;
     // Welford: the scatter update uses the deviations before and after the mean moves.
     ++v.num_points;
     const Eigen::Vector3d delta = p - v.mean;
     v.mean += delta / v.num_points;
     v.scatter += delta * (p - v.mean).transpose();
   }
+  // Replacing moves points inside the voxel: the running moments no longer hold.
+  if (replaced > 0) RecomputeMoments(&v);
   stats->points_added += v.num_points - before;
+  stats->points_replacing += replaced;
   slot_counts_[slot] = v.num_points;
-  if (v.num_points != before && v.num_points >= params_.min_points_for_covariance) {
+  if ((replaced > 0 || v.num_points != before) &&
+      v.num_points >= params_.min_points_for_covariance) {
     UpdateShape(&v);
   }
+}
+
+bool VoxelMap::ReplaceFarthest(int slot, const Eigen::Vector3f& offset, float range) {
+  const Voxel& v = voxels_[slot];
+  float* ranges = RangesOf(slot);
+  std::uint32_t* stamps = StampsOf(slot);
+  int farthest = -1;
+  for (int i = 0; i < v.num_points; ++i) {
+    // A point this call added is as new as the candidate, and one of unknown range (inserted
+    // without an origin) cannot be compared: both stay.
+    if (stamps[i] == stamps_ || !std::isfinite(ranges[i])) continue;
+    if (farthest < 0 || ranges[i] > ranges[farthest]) farthest = i;
+  }
+  const double ratio = params_.replace_range_ratio;
+  if (farthest < 0 || !(static_cast<double>(range) * ratio <= ranges[farthest])) return false;
+  PointsOf(slot)[farthest] = offset;
+  stamps[farthest] = stamps_;
+  ranges[farthest] = range;
+  return true;
+}
+
+void VoxelMap::RecomputeMoments(Voxel* v) const {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i = 0; i < v->num_points; ++i) mean += v->offsets[i].cast<double>();
+  mean /= v->num_points;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < v->num_points; ++i) {
+    const Eigen::Vector3d d = v->offsets[i].cast<double>() - mean;
+    scatter += d * d.transpose();
+  }
+  v->mean = v->center + mean;
+  v->scatter = scatter;
 }
 
 bool VoxelMap::Crowded(const Eigen::Vector3f* offsets, int count,
@@ -263,7 +337,8 @@ std::vector<Eigen::Vector3d> VoxelMap::AllPoints() const {
 std::size_t VoxelMap::BytesPerVoxel() const {
   return sizeof(Voxel) + sizeof(VoxelKey) + 3 * sizeof(std::int32_t) +
          static_cast<std::size_t>(params_.max_points_per_voxel) *
-             (sizeof(Eigen::Vector3f) + sizeof(std::uint32_t));
+             (sizeof(Eigen::Vector3f) + sizeof(std::uint32_t) +
+              (KeepsRanges() ? sizeof(float) : 0));
 }
 
 std::size_t VoxelMap::MemoryBytes() const {

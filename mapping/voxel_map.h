@@ -35,12 +35,18 @@ struct VoxelMapParams {
   // Bucket count; collisions replace voxels, so it is kept well above the capacity
   // (4 bytes a bucket). Any positive value works; 1 makes every new voxel collide.
   int num_buckets = 1 << 22;
-  int max_points_per_voxel = 20;  // once full, a voxel no longer changes (iG-LIO uses 50)
+  int max_points_per_voxel = 20;  // once full, a voxel changes only by range (iG-LIO uses 50)
   int min_points_for_covariance = 6;
   // A point closer than this (m) to a point its voxel holds is not added (0: every point is).
   // A scan's points lie densely along its scan lines; without spacing a voxel fills with the
   // first scan's few lines, and five neighbours on one line fit any plane through it.
   double min_point_spacing = 0.0;
+  // A full voxel takes a new point in place of the one it holds that was measured from
+  // farthest, when the new one was measured from at most 1 / replace_range_ratio of that range
+  // and by a later Insert call (0: off, a full voxel keeps its points). The first views of a
+  // surface are often its farthest, sparsest and noisiest; without this they fill its voxels
+  // for good. Needs the sensor's position (Insert with an origin).
+  double replace_range_ratio = 0.0;
   // Eigenvalues (ascending: along the normal first) of the regularised covariance, m^2.
   Eigen::Vector3d plane_eigenvalues{1e-3, 1.0, 1.0};
 };
@@ -56,8 +62,9 @@ struct VoxelDecision {
 // voxel the points fall in, or nullptr when a voxel would be created (in an empty bucket, or
 // replacing a colliding voxel of another key). kRefuse leaves the map exactly as it was (not
 // even the LRU order changes). kInsert adds the points, stores `confidence` and marks the
-// voxel used; a full voxel (Voxel::full()) takes no more points, yet its confidence and
-// stamp still follow the decision, so q_v keeps tracking the scans that observe it.
+// voxel used; a full voxel (Voxel::full()) takes no more points (but by a range trade,
+// VoxelMapParams::replace_range_ratio), yet its confidence and stamp still follow the
+// decision, so q_v keeps tracking the scans that observe it.
 using VoxelDecider = std::function<VoxelDecision(const Voxel* existing)>;
 
 // Counts of one Insert call. Voxel counts: created + replaced + updated + refused = voxels
@@ -69,9 +76,10 @@ struct InsertStats {
   int updated = 0;   // existing voxels allowed to take the points
   int refused = 0;   // voxels the decider refused (nothing changed)
   int points_added = 0;
-  int points_capped = 0;    // not added: their voxel was full
-  int points_crowded = 0;   // not added: within min_point_spacing of one their voxel holds
-  int points_rejected = 0;  // non-finite or out of the representable range: ignored
+  int points_capped = 0;     // not added: their voxel was full
+  int points_crowded = 0;    // not added: within min_point_spacing of one their voxel holds
+  int points_replacing = 0;  // added to a full voxel in place of a farther-measured point
+  int points_rejected = 0;   // non-finite or out of the representable range: ignored
 };
 
 class VoxelMap {
@@ -85,11 +93,19 @@ class VoxelMap {
 
   // Adds world-frame points, grouped by voxel and the voxels visited in key order, so that
   // collisions and evictions do not depend on the order of the points; within a voxel the
-  // points are taken in input order until it is full. Throws MappingError if the decider returns a
+  // points are taken in input order until it is full (then, with replace_range_ratio, they
+  // may trade for farther-measured ones). Throws MappingError if the decider returns a
   // non-finite confidence (the voxels handled before it keep their update).
   InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world, const VoxelDecider& decide);
   // The plain map update: every voxel takes the points; q_v stays 1.
   InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world);
+  // The same two, the points measured from `origin` (the sensor's world position): their
+  // ranges let a full voxel replace a farther-measured point (replace_range_ratio). Points
+  // inserted without an origin are never replaced and never replace.
+  InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world,
+                     const Eigen::Vector3d& origin, const VoxelDecider& decide);
+  InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world,
+                     const Eigen::Vector3d& origin);
   // Insert calls that had at least one point to place (every such call touches a voxel, so
   // it is the count of calls with created + replaced + updated + refused > 0). The points a
   // call adds carry its number, 1, 2, ..., in Voxel::stamps; Clear() does not restart it.
@@ -139,7 +155,7 @@ class VoxelMap {
   }
   std::vector<Eigen::Vector3d> AllPoints() const;
   // Bytes a voxel slot costs: its record, its key and count copies, its LRU links and its
-  // point storage (offsets and stamps).
+  // point storage (offsets, stamps and, with replace_range_ratio, ranges).
   std::size_t BytesPerVoxel() const;
   // Bytes the map holds in memory: the buckets, the slots used so far (a slot stays held
   // after Clear) and the object itself. The slots' arrays are reserved for the capacity but
@@ -168,12 +184,23 @@ class VoxelMap {
   std::uint32_t* StampsOf(int slot) {
     return stamp_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel;
   }
+  float* RangesOf(int slot) {
+    return range_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel;
+  }
+  bool KeepsRanges() const { return params_.replace_range_ratio > 0.0; }
+  InsertStats InsertFrom(const std::vector<Eigen::Vector3d>& points_world,
+                         const Eigen::Vector3d* origin, const VoxelDecider& decide);
   int AcquireSlot(const VoxelKey& key, std::size_t bucket, InsertStats* stats);
   // The next unused slot, its arrays grown to hold it (within their reserved capacity).
   int AddSlot();
   void ResetVoxel(int slot, const VoxelKey& key);
   void AddPoints(int slot, int begin, int end, const std::vector<Eigen::Vector3d>& points,
-                 InsertStats* stats);
+                 const Eigen::Vector3d* origin, InsertStats* stats);
+  // Puts `offset` (measured from `range`) in place of the farthest-measured point of a full
+  // voxel if replace_range_ratio allows; true if it did.
+  bool ReplaceFarthest(int slot, const Eigen::Vector3f& offset, float range);
+  // The mean and scatter of a voxel recomputed from its stored points.
+  void RecomputeMoments(Voxel* v) const;
   // True when `offset` lies within min_point_spacing of one of the `count` stored offsets.
   bool Crowded(const Eigen::Vector3f* offsets, int count, const Eigen::Vector3f& offset) const;
   void UpdateShape(Voxel* voxel) const;
@@ -186,6 +213,7 @@ class VoxelMap {
   HugeVector<Voxel> voxels_;                       // the slots used, `capacity` reserved
   HugeVector<Eigen::Vector3f> point_pool_;         // max_points offsets per slot
   HugeVector<std::uint32_t> stamp_pool_;           // their stamps (a third of their size)
+  HugeVector<float> range_pool_;                   // their ranges (replace_range_ratio > 0)
   HugeVector<std::int32_t> buckets_;               // slot index or -1
   HugeVector<VoxelKey> slot_keys_;                 // voxels_[slot].key
   HugeVector<std::int32_t> slot_counts_;           // voxels_[slot].num_points

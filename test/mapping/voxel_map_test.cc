@@ -54,6 +54,10 @@ TEST(VoxelMapTest, RejectsBadParams) {
   EXPECT_THROW(VoxelMap{bad([](VoxelMapParams* p) { p->min_point_spacing = -0.1; })}, MappingError);
   EXPECT_THROW(VoxelMap{bad([](VoxelMapParams* p) { p->min_point_spacing = std::nan(""); })},
                MappingError);
+  EXPECT_THROW(VoxelMap{bad([](VoxelMapParams* p) { p->replace_range_ratio = 0.5; })},
+               MappingError);
+  EXPECT_THROW(VoxelMap{bad([](VoxelMapParams* p) { p->replace_range_ratio = std::nan(""); })},
+               MappingError);
   EXPECT_NO_THROW(VoxelMap{SmallParams()});
 }
 
@@ -93,6 +97,79 @@ TEST(VoxelMapTest, SpacingLeavesRoomForTheLinesOfLaterScans) {
   // The voxel's points now span the plane z = 0.25 in both directions: a plane, not a line.
   ASSERT_TRUE(v->has_covariance);
   EXPECT_NEAR(std::abs(v->normal.z()), 1.0, 1e-6);
+}
+
+VoxelMapParams RangedParams(double ratio) {
+  VoxelMapParams p = SmallParams();
+  p.max_points_per_voxel = 6;
+  p.replace_range_ratio = ratio;
+  return p;
+}
+
+// A full voxel of points on the plane z = 0.25, measured from 40 m, then a later scan of the
+// same plane (z = 0.30: a visibly different set) measured from 8 m.
+struct FarThenNear {
+  std::vector<Vector3d> far = PointsInVoxel(Vector3d::Zero(), 6, 7);
+  std::vector<Vector3d> near = PointsInVoxel(Vector3d::Zero(), 3, 8);
+  FarThenNear() {
+    for (Vector3d& p : far) p.z() = 0.25;
+    for (Vector3d& p : near) p.z() = 0.30;
+  }
+};
+
+TEST(VoxelMapTest, AFullVoxelTradesItsFarthestPointsForNearerOnes) {
+  VoxelMap map(RangedParams(2.0));
+  const FarThenNear pts;
+  map.Insert(pts.far, Vector3d(40.0, 0.0, 0.0));
+  const InsertStats s = map.Insert(pts.near, Vector3d(8.0, 0.0, 0.0));
+  EXPECT_EQ(s.points_replacing, 3);
+  EXPECT_EQ(s.points_added, 0);
+  const Voxel* v = map.Find({0, 0, 0});
+  ASSERT_NE(v, nullptr);
+  ASSERT_EQ(v->num_points, 6);
+  int near_points = 0;
+  Vector3d mean = Vector3d::Zero();
+  for (int i = 0; i < v->num_points; ++i) {
+    near_points += std::abs(v->Point(i).z() - 0.30) < 1e-6;
+    mean += v->Point(i) / v->num_points;
+  }
+  EXPECT_EQ(near_points, 3);
+  // The moments are those of the points the voxel now holds.
+  EXPECT_LT((v->mean - mean).norm(), 1e-6);
+  Matrix3d scatter = Matrix3d::Zero();
+  for (int i = 0; i < v->num_points; ++i) {
+    scatter += (v->Point(i) - mean) * (v->Point(i) - mean).transpose();
+  }
+  EXPECT_LT((v->scatter - scatter).norm(), 1e-6);
+}
+
+TEST(VoxelMapTest, AFullVoxelKeepsItsPointsAgainstViewsNotNearEnough) {
+  const FarThenNear pts;
+  for (const double ratio : {0.0, 2.0}) {
+    VoxelMap map(RangedParams(ratio));
+    map.Insert(pts.far, Vector3d(40.0, 0.0, 0.0));
+    // From 25 m: nearer, but not twice as near.
+    const InsertStats s = map.Insert(pts.near, Vector3d(25.0, 0.0, 0.0));
+    EXPECT_EQ(s.points_replacing, 0) << ratio;
+    EXPECT_EQ(s.points_capped, 3) << ratio;
+  }
+  // Without an origin a scan's ranges are unknown: it does not replace, nor is it replaced.
+  VoxelMap map(RangedParams(2.0));
+  map.Insert(pts.far, Vector3d(40.0, 0.0, 0.0));
+  EXPECT_EQ(map.Insert(pts.near).points_replacing, 0);
+  VoxelMap unknown(RangedParams(2.0));
+  unknown.Insert(pts.far);
+  EXPECT_EQ(unknown.Insert(pts.near, Vector3d(8.0, 0.0, 0.0)).points_replacing, 0);
+}
+
+TEST(VoxelMapTest, AScanDoesNotReplaceItsOwnPoints) {
+  VoxelMap map(RangedParams(2.0));
+  std::vector<Vector3d> pts = PointsInVoxel(Vector3d::Zero(), 9, 9);
+  const InsertStats s = map.Insert(pts, Vector3d(1.0, 0.0, 0.0));
+  EXPECT_EQ(s.points_added, 6);
+  EXPECT_EQ(s.points_replacing, 0);
+  EXPECT_EQ(s.points_capped, 3);
+  EXPECT_THROW(map.Insert(pts, Vector3d(std::nan(""), 0.0, 0.0)), MappingError);
 }
 
 TEST(VoxelMapTest, InsertCreatesOneVoxelPerOccupiedCell) {
