@@ -77,9 +77,9 @@ map:
   min_point_spacing: 0.0         # m; a point this close to one its voxel holds is not added
                                  # (0: every point until the voxel is full). Kept for the Avia;
                                  # the Mid-360 is measured on one sequence only: docs/results.md
-  replace_range_ratio: 0.0       # a full voxel trades its farthest-measured point for one measured
-                                 # from at most 1/this of that range (0: off; measured at 2,
-                                 # not kept: docs/results.md)
+  replace_range_ratio: 0.0       # mode full: a full voxel trades its farthest-measured point for
+                                 # one measured from at most 1/this of that range, by a scan
+                                 # map_update.trade_max_condition allows (0: off; docs/results.md)
 
 correspondence:
   gicp_rule: first_valid         # first_valid | nearest_mean
@@ -158,6 +158,8 @@ map_update:                      # the degeneracy-guided voxel update (mode full
   protect_confidence: 0.80       # a voxel with q_v at least this is protected ...
   protect_margin: 0.10           # ... from scans whose s_deg is more than this below q_v
   max_consecutive_gated: 10      # then one scan is inserted anyway (0: never)
+  trade_max_condition: 30.0      # a scan with kappa_r and kappa_t below this may let full voxels
+                                 # trade far views for its near ones (map.replace_range_ratio)
   policy: unmapped               # paper (s_deg < tau_global gates the scan) | uncertainty
                                  # (gates where the pose's standard deviation, translation or
                                  # rotation times the lever, exceeds uncertainty_fraction of

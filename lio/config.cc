@@ -218,6 +218,7 @@ void ReadDegeneracy(YamlReader& r, OdometryParams* p) {
   r.Read("map_update.protect_confidence", &p->map_update.protect_confidence);
   r.Read("map_update.protect_margin", &p->map_update.protect_margin);
   r.Read("map_update.max_consecutive_gated", &p->max_consecutive_gated);
+  r.Read("map_update.trade_max_condition", &p->trade_max_condition);
   ReadGatePolicy(r, &p->map_update);
 }
 
@@ -387,6 +388,7 @@ void CheckDegeneracyAndGuardRanges(const RangeCheck& k, const OdometryParams& p)
   k.Within("map_update.protect_confidence", p.map_update.protect_confidence, 0.0, 1.0);
   k.Within("map_update.protect_margin", p.map_update.protect_margin, 0.0, 1.0);
   k.NonNegative("map_update.max_consecutive_gated", p.max_consecutive_gated);
+  k.AtLeast("map_update.trade_max_condition", p.trade_max_condition, 1.0);
   const GuardParams& g = p.guard;
   k.Positive("guard.max_speed", g.max_speed);
   k.Positive("guard.max_acc_bias", g.max_acc_bias);

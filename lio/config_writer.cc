@@ -181,6 +181,7 @@ void WriteDegeneracy(const OdometryParams& p, Writer* w) {
   w->Put("map_update.protect_confidence", m.protect_confidence);
   w->Put("map_update.protect_margin", m.protect_margin);
   w->Put("map_update.max_consecutive_gated", p.max_consecutive_gated);
+  w->Put("map_update.trade_max_condition", p.trade_max_condition);
   w->Choice("map_update.policy", PolicyName(m.policy));
   w->Put("map_update.uncertainty_fraction", m.uncertainty_fraction);
   w->Put("map_update.uncertainty_lever", m.uncertainty_lever);

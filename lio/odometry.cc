@@ -578,17 +578,22 @@ Eigen::Isometry3d Odometry::MapPose(double time, const NavState& state) {
   return *T_world_source_ * *T_source_body;
 }
 
+bool Odometry::MayTradeViews(const Estimate& e) const {
+  if (!e.has_degeneracy || e.degeneracy.gated) return false;
+  const degeneracy::DegeneracyAssessment& a = e.degeneracy.assessment;
+  return a.rotation.kappa < params_.trade_max_condition &&
+         a.translation.kappa < params_.trade_max_condition;
+}
+
 void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
   const Eigen::Isometry3d T_world_body = MapPose(body.time, e->state);
   const Eigen::Matrix3d R = T_world_body.linear();
   std::vector<Eigen::Vector3d> points_world = WorldPoints(body, T_world_body);
-  // Where the LiDAR measured from: a full voxel may trade a farther-measured point for these.
-  const Eigen::Vector3d origin = T_world_body * params_.T_imu_lidar.translation();
 
   const bool aware = params_.map_update.mode == degeneracy::MapUpdateMode::kDegeneracyAware;
   mapping::InsertStats stats;
   if (!aware) {
-    stats = map_.Insert(points_world, origin);
+    stats = map_.Insert(points_world);
   } else {
     // A scan without an assessment (the bootstrap) or forced past the gate enters at the
     // lowest confidence the gate accepts: at 1.0 its voxels would be protected from every
@@ -607,7 +612,7 @@ void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
       e->degeneracy.points_withheld = WithholdDependentPoints(
           body, R, policy_.WeakDirections(e->degeneracy.assessment), &points_world);
     }
-    stats = map_.Insert(points_world, origin, [&](const mapping::Voxel* v) {
+    const auto decide = [&](const mapping::Voxel* v) {
       const auto verdict =
           policy_.Decide(v ? std::optional<double>(v->confidence) : std::nullopt, score);
       mapping::VoxelDecision d;
@@ -616,7 +621,13 @@ void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
                      : mapping::VoxelDecision::Action::kRefuse;
       d.confidence = verdict.confidence;
       return d;
-    });
+    };
+    // Where the LiDAR measured from, given only to let full voxels trade far views for this
+    // scan's nearer ones: a scan conditioned well in both blocks.
+    stats =
+        MayTradeViews(*e)
+            ? map_.Insert(points_world, T_world_body * params_.T_imu_lidar.translation(), decide)
+            : map_.Insert(points_world, decide);
   }
   e->inserted = stats.points_added + stats.points_replacing > 0;
   e->degeneracy.voxels_created = stats.created;

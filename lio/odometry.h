@@ -144,6 +144,9 @@ class Odometry {
   void UpdateMap(const BodyScan& body, Estimate* estimate);
   // The pose a scan at `time` estimated at `state` is laid into the map at (SetMapPoses).
   Eigen::Isometry3d MapPose(double time, const NavState& state);
+  // Whether the scan's points may replace farther-measured ones in full voxels
+  // (trade_max_condition).
+  bool MayTradeViews(const Estimate& e) const;
   // The accelerometer noise shape of the next interval from `start` (ImuTrustParams).
   AccNoiseShape ImuTrustShape(const NavState& start) const;
   // imu_trust.bias_hold_sigma: the weak directions in the body frame at `start`, along which

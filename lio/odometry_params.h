@@ -130,6 +130,11 @@ struct OdometryParams {
   // long degenerate stretch cannot starve the map while the platform moves on (ealio's choice;
   // the paper does not say). 0 disables the override.
   int max_consecutive_gated = 10;
+  // In kFull, a scan whose rotation and translation blocks are both conditioned below this
+  // lets full voxels trade far-measured points for its nearer ones (map.replace_range_ratio);
+  // a scan without an assessment (the other modes) never trades. Along a direction the scene
+  // does not constrain, a near view is no better than a far one (docs/results.md).
+  double trade_max_condition = 30.0;
   GuardParams guard;
   // Threads that share each scan's undistortion, preprocessing, normals and association
   // (0: every core this process may run on). The trajectory is the same for any count: the
