@@ -53,8 +53,9 @@ std::vector<MultiRadiusNormal> MultiRadiusNormalEstimator::ComputeStable(
     const Eigen::Vector3d& viewpoint, ThreadPool* pool) const {
   std::vector<MultiRadiusNormal> out(queries.size());
   ParallelFor(pool, queries.size(), kQueriesPerChunk, [&](std::size_t i) {
+    // The smallest region is already in out[i]: only the larger ones are left to fit.
     if (SmallestRegionIsPlanar(queries[i], grid, viewpoint, &out[i])) {
-      out[i] = ComputeOne(queries[i], grid, viewpoint);
+      FillRegionsFrom(1, queries[i], grid, viewpoint, &out[i]);
     }
   });
   return out;
@@ -106,10 +107,18 @@ MultiRadiusNormal MultiRadiusNormalEstimator::ComputeOne(const Eigen::Vector3d& 
   MultiRadiusNormal out;
   out.num_radii = static_cast<int>(params_.radii.size());
   if (!query.allFinite()) return out;
+  FillRegionsFrom(0, query, grid, viewpoint, &out);
+  return out;
+}
 
+void MultiRadiusNormalEstimator::FillRegionsFrom(int first, const Eigen::Vector3d& query,
+                                                 const PointGrid& grid,
+                                                 const Eigen::Vector3d& viewpoint,
+                                                 MultiRadiusNormal* out) const {
+  const int n = out->num_radii;
   std::array<double, kMaxNormalRadii> r2;
   std::array<MomentSums, kMaxNormalRadii> sums;
-  for (int k = 0; k < out.num_radii; ++k) {
+  for (int k = first; k < n; ++k) {
     r2[k] = params_.radii[k] * params_.radii[k];
     sums[k] = MomentSums(query);
   }
@@ -117,11 +126,10 @@ MultiRadiusNormal MultiRadiusNormalEstimator::ComputeOne(const Eigen::Vector3d& 
   grid.ForEachInCube(query, max_radius(), [&](std::int32_t j) {
     const Eigen::Vector3d& p = grid.point(j);
     const double d2 = (p - query).squaredNorm();
-    for (int k = out.num_radii - 1; k >= 0 && d2 <= r2[k]; --k) sums[k].Add(p);
+    for (int k = n - 1; k >= first && d2 <= r2[k]; --k) sums[k].Add(p);
   });
-  for (int k = 0; k < out.num_radii; ++k) FillRegion(sums[k], query, viewpoint, &out.regions[k]);
-  Classify(&out);
-  return out;
+  for (int k = first; k < n; ++k) FillRegion(sums[k], query, viewpoint, &out->regions[k]);
+  Classify(out);
 }
 
 void MultiRadiusNormalEstimator::Classify(MultiRadiusNormal* out) const {

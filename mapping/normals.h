@@ -83,6 +83,10 @@ class MultiRadiusNormalEstimator {
   // The smallest region of `query` into out->regions[0]; true if it could be stable.
   bool SmallestRegionIsPlanar(const Eigen::Vector3d& query, const PointGrid& grid,
                               const Eigen::Vector3d& viewpoint, MultiRadiusNormal* out) const;
+  // Regions first..num_radii-1 of `query` into `out` (the smaller ones already there), then
+  // the verdict over all of them.
+  void FillRegionsFrom(int first, const Eigen::Vector3d& query, const PointGrid& grid,
+                       const Eigen::Vector3d& viewpoint, MultiRadiusNormal* out) const;
   void FillRegion(const MomentSums& sums, const Eigen::Vector3d& query,
                   const Eigen::Vector3d& viewpoint, RadiusNormal* region) const;
 

@@ -112,6 +112,15 @@ TEST(NormalsTest, ComputeStableGivesTheVerdictsOfCompute) {
     if (full[i].is_stable_plane) {
       EXPECT_EQ(screened[i].normal, full[i].normal);
     }
+    // A query that went on past its smallest region reuses it: every figure is Compute's.
+    if (screened[i].regions[1].num_neighbors != 0) {
+      for (int k = 0; k < full[i].num_radii; ++k) {
+        EXPECT_EQ(screened[i].regions[k].normal, full[i].regions[k].normal) << i;
+        EXPECT_EQ(screened[i].regions[k].planarity, full[i].regions[k].planarity) << i;
+      }
+      EXPECT_EQ(screened[i].max_angle, full[i].max_angle) << i;
+      EXPECT_EQ(screened[i].min_planarity, full[i].min_planarity) << i;
+    }
   }
   EXPECT_GT(stable, 50);          // the walls
   EXPECT_GT(settled_early, 100);  // the cylinder and the scattered volume
