@@ -402,6 +402,7 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
     e.warnings.push_back(AtTime(e.time) + "too few LiDAR correspondences; IMU prediction only");
   }
   GuardScan(motion.end(), latest, &report, &e);
+  if (e.lidar_used) e.correction = (e.state.p_world_imu - motion.end().p_world_imu).norm();
   UpdateImuTrust(report);
   e.reset = pending_reset_;
   pending_reset_ = DivergenceReason::kNone;

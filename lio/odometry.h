@@ -55,6 +55,9 @@ struct Estimate {
   bool solver_ok = true;
   bool still = false;       // the IMU showed the platform at rest: a zero-velocity update
   int weak_directions = 0;  // translation directions masked out of the LiDAR residuals
+  // How far the solve moved the position from the IMU's prediction (m); 0 for a scan the
+  // LiDAR did not correct.
+  double correction = 0.0;
   // The world gravity the IMU is integrated under (estimator.estimate_gravity tilts it).
   Eigen::Vector3d gravity_world = Eigen::Vector3d::Zero();
   bool has_degeneracy = false;  // the report below is meaningful

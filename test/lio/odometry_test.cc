@@ -38,7 +38,17 @@ TEST_P(OdometryModes, TracksTheShortDemoSequence) {
   EXPECT_GE(estimates.size(), 55u);
   EXPECT_LE(estimates.size(), 70u);
   int lidar_used = 0;
-  for (const Estimate& e : estimates) lidar_used += e.lidar_used;
+  for (const Estimate& e : estimates) {
+    lidar_used += e.lidar_used;
+    // The LiDAR's correction of the IMU's prediction: millimetres a scan while tracking, none
+    // where the IMU alone carried the scan.
+    if (e.lidar_used) {
+      EXPECT_GT(e.correction, 0.0) << e.time;
+      EXPECT_LT(e.correction, 0.03) << e.time;
+    } else {
+      EXPECT_EQ(e.correction, 0.0) << e.time;
+    }
+  }
   // The five scans that build the first map come from the IMU alone (register_start_scans).
   EXPECT_GE(lidar_used, static_cast<int>(estimates.size()) - 5);
   EXPECT_LT(ApeRmse(estimates), 0.10);
