@@ -625,10 +625,8 @@ void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
     };
     // Where the LiDAR measured from, given only to let full voxels trade far views for this
     // scan's nearer ones: a scan conditioned well in both blocks.
-    stats =
-        MayTradeViews(*e)
-            ? map_.Insert(points_world, T_world_body * params_.T_imu_lidar.translation(), decide)
-            : map_.Insert(points_world, decide);
+    stats = MayTradeViews(*e) ? map_.Insert(points_world, T_world_body * body.sensor_origin, decide)
+                              : map_.Insert(points_world, decide);
   }
   e->inserted = stats.points_added + stats.points_replacing > 0;
   e->degeneracy.voxels_created = stats.created;
