@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/parallel.h"
 #include "degeneracy/degeneracy_score.h"
 #include "lio/undistort.h"
 #include "lio/zero_velocity.h"
@@ -389,8 +390,9 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   const bool register_scan =
       params_.estimator.register_start_scans || start_scans_ >= kBootstrapScans;
   start_scans_ = std::min(start_scans_ + 1, kBootstrapScans);
-  SolveReport report = estimator_.AddScan(motion.preintegration(), motion.end(), prepared.body,
-                                          map_, e.still, register_scan, BiasHoldDirections(latest));
+  SolveReport report =
+      estimator_.SolveScan(motion.preintegration(), motion.end(), prepared.body, map_, e.still,
+                           register_scan, BiasHoldDirections(latest));
   e.weak_directions = static_cast<int>(report.weak_directions.size());
   e.state = estimator_.Latest();
   e.gravity_world = estimator_.Gravity();
@@ -407,17 +409,33 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   e.reset = pending_reset_;
   pending_reset_ = DivergenceReason::kNone;
 
-  t0 = Clock::now();
+  // The marginalisation reads and writes the window alone, the map update the map alone: on
+  // two threads they overlap, with the same results in either order.
+  // The caller takes the first task, the longer one, while a worker wakes for the second.
+  double marginalize_ms = 0.0;
+  ParallelFor(pool_.get(), 2, 1, [&](std::size_t task) {
+    if (task == 0) {
+      LayScan(report, register_scan, prepared.body, &e);
+    } else {
+      marginalize_ms = estimator_.Marginalize();
+    }
+  });
+  e.timings.marginalize += marginalize_ms;
+  e.timings.total = MsSince(t_start);
+  return e;
+}
+
+void Odometry::LayScan(const SolveReport& report, bool registered_scan, const BodyScan& body,
+                       Estimate* e) {
+  const auto t0 = Clock::now();
   // A start scan the IMU alone carries is judged at its predicted pose, as a registered scan is
   // at its solved one.
   SolveReport at_prediction;
-  if (!register_scan && params_.estimator.assess_start_scans) {
-    at_prediction = TermsAtPrediction(prepared.body, e.state);
+  if (!registered_scan && params_.estimator.assess_start_scans) {
+    at_prediction = TermsAtPrediction(body, e->state);
   }
   const SolveReport& scored = report.lidar_used ? report : at_prediction;
-  AssessAndUpdateMap(scored, report.lidar_used, prepared.body, MsSince(t0) + report.hessian_ms, &e);
-  e.timings.total = MsSince(t_start);
-  return e;
+  AssessAndUpdateMap(scored, report.lidar_used, body, MsSince(t0) + report.hessian_ms, e);
 }
 
 void Odometry::AssessAndUpdateMap(const SolveReport& scored, bool registered, const BodyScan& body,

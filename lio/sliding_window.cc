@@ -170,6 +170,7 @@ void SlidingWindowEstimator::Initialize(const NavState& state) {
 
 void SlidingWindowEstimator::Restart(const NavState& state, double velocity_sigma) {
   window_.clear();
+  unsummarized_.reset();
   masked_directions_.clear();
   State& s = window_.emplace_back();
   s.time = state.time;
@@ -226,6 +227,25 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
                                             const mapping::VoxelMap& map, bool still,
                                             bool use_lidar,
                                             const std::vector<Eigen::Vector3d>& hold_bias_along) {
+  SolveReport report =
+      SolveScan(preintegration, predicted, scan, map, still, use_lidar, hold_bias_along);
+  report.marginalize_ms += Marginalize();
+  return report;
+}
+
+double SlidingWindowEstimator::Marginalize() {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (unsummarized_) SummarizeLidar(&window_.back(), *unsummarized_);
+  unsummarized_.reset();
+  MarginalizeOldest();
+  return MsSince(t0);
+}
+
+SolveReport SlidingWindowEstimator::SolveScan(const Preintegration& preintegration,
+                                              const NavState& predicted, const BodyScan& scan,
+                                              const mapping::VoxelMap& map, bool still,
+                                              bool use_lidar,
+                                              const std::vector<Eigen::Vector3d>& hold_bias_along) {
   if (window_.empty()) throw std::logic_error("SlidingWindowEstimator: not initialised");
   State& s = window_.emplace_back();
   s.time = scan.time;
@@ -261,10 +281,8 @@ SolveReport SlidingWindowEstimator::AddScan(const Preintegration& preintegration
   report.lidar_used = terms != nullptr;
   if (terms) terms->CountInto(&report);
   masked_directions_ = report.weak_directions;
-  auto t0 = std::chrono::steady_clock::now();
-  if (terms) SummarizeLidar(&s, *terms);
-  MarginalizeOldest();
-  report.marginalize_ms = MsSince(t0);
+  // The terms are summarised into the new state by Marginalize().
+  unsummarized_ = std::move(terms);
   return report;
 }
 

@@ -89,6 +89,16 @@ class SlidingWindowEstimator {
                       const BodyScan& scan, const mapping::VoxelMap& map, bool still = false,
                       bool use_lidar = true,
                       const std::vector<Eigen::Vector3d>& hold_bias_along = {});
+  // AddScan without its last step: the window keeps its oldest state until Marginalize(), so
+  // that the caller may marginalise while another thread lays the scan into the map (the two
+  // share nothing). Latest() is the solved state either way.
+  SolveReport SolveScan(const Preintegration& preintegration, const NavState& predicted,
+                        const BodyScan& scan, const mapping::VoxelMap& map, bool still = false,
+                        bool use_lidar = true,
+                        const std::vector<Eigen::Vector3d>& hold_bias_along = {});
+  // Summarises the newest state's LiDAR terms into it, then marginalises the states beyond
+  // estimator.window_size (none after a Restart); returns the milliseconds it took.
+  double Marginalize();
 
   // The LiDAR terms of `scan` against `map` with the body at `T_world_body`: one association
   // and no solve, so the degeneracy stage can read scans whose poses are given (a recording's
@@ -154,6 +164,8 @@ class SlidingWindowEstimator {
   ThreadPool* pool_;
   factors::PoseManifold pose_manifold_;
   std::deque<State> window_;
+  // The newest state's LiDAR terms, from SolveScan until Marginalize() summarises them.
+  std::unique_ptr<LidarTerms> unsummarized_;
   std::unique_ptr<factors::MarginalizationFactor> prior_;
   // The world gravity's tilt (estimator.estimate_gravity); kept across restarts.
   double gravity_tilt_[factors::kGravityTiltSize] = {0.0, 0.0};

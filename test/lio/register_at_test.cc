@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 
+#include "core/preintegration.h"
 #include "core/so3.h"
 #include "lio/scan_preparation.h"
 #include "lio/sliding_window.h"
@@ -67,6 +68,43 @@ TEST(RegisterAt, WithoutEnoughMatchesTheGuessStays) {
   T.translation() = Eigen::Vector3d(100, 0, 0);
   EXPECT_FALSE(estimator.RegisterAt(scan.body, far, 10, &T).lidar_used);
   EXPECT_EQ(T.translation(), Eigen::Vector3d(100, 0, 0));
+}
+
+// SolveScan then Marginalize is AddScan in two steps (the odometry runs the second beside the
+// map update): scans in a room, registered with the LiDAR and summarised into the window,
+// give the same states to the bit either way.
+TEST(SolveScan, ThenMarginalizeIsAddScan) {
+  const OdometryParams params = ParamsFor(Mode::kFull);
+  const ScanPreparation prep(params.preprocess, params.normals, Eigen::Isometry3d::Identity());
+  const auto room = mapping::test::RoomPoints(Eigen::Vector3d(8, 6, 3), 400.0, 5);
+  mapping::VoxelMap map(params.map);
+  map.Insert(room);
+  const Eigen::Vector3d f(0.0, 0.0, params.imu.gravity);  // at rest
+  SlidingWindowEstimator whole(params), split(params);
+  NavState start;
+  start.p_world_imu = Eigen::Vector3d(4.0, 3.0, 1.5);
+  whole.Initialize(start);
+  split.Initialize(start);
+  for (int k = 1; k <= 3; ++k) {
+    Eigen::Isometry3d seen = Eigen::Isometry3d::Identity();
+    seen.translation() = start.p_world_imu + Eigen::Vector3d(0.01 * k, 0.0, 0.0);
+    const PreparedScan scan = prep.Prepare(0.1 * k, SeenFrom(room, seen), true);
+    const NavState latest = whole.Latest();
+    Preintegration pre(latest.bias_acc, latest.bias_gyro, params.imu);
+    for (int i = 0; i < 20; ++i) pre.IntegrateMeasurement(0.005, f, Eigen::Vector3d::Zero());
+    NavState predicted = latest;
+    predicted.time = 0.1 * k;
+    const SolveReport a = whole.AddScan(pre, predicted, scan.body, map);
+    const SolveReport b = split.SolveScan(pre, predicted, scan.body, map);
+    EXPECT_GE(split.Marginalize(), 0.0);
+    ASSERT_TRUE(a.lidar_used);
+    ASSERT_TRUE(b.lidar_used);
+    const NavState x = whole.Latest(), y = split.Latest();
+    EXPECT_EQ(x.p_world_imu, y.p_world_imu) << "scan " << k;
+    EXPECT_EQ(x.q_world_imu.coeffs(), y.q_world_imu.coeffs()) << "scan " << k;
+    EXPECT_EQ(x.v_world, y.v_world) << "scan " << k;
+    EXPECT_EQ(x.bias_acc, y.bias_acc) << "scan " << k;
+  }
 }
 
 }  // namespace
