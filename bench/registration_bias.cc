@@ -42,6 +42,7 @@
 #include "lio/scan_preparation.h"
 #include "lio/sliding_window.h"
 #include "mapping/correspondence.h"
+#include "mapping/preprocess.h"
 #include "mapping/voxel_map.h"
 
 DEFINE_string(sequence, "", "simulated sequence folder (sequence.bag, ground_truth.tum)");
@@ -69,14 +70,21 @@ Eigen::Isometry3d PoseAt(ealio::eval::PoseTrack* truth, double t) {
   return truth->At(std::clamp(t, truth->start_time(), truth->end_time())).Transform();
 }
 
-// The scan's points moved to the LiDAR frame at its end by the true motion.
+// The scan's points moved to the LiDAR frame at its end by the true motion, less those the
+// odometry drops as rough along their lines (preprocess.max_line_jitter).
 std::vector<Eigen::Vector3d> CorrectedPoints(const ealio::LidarScan& scan,
                                              ealio::eval::PoseTrack* truth,
-                                             const Eigen::Isometry3d& T_gt_lidar) {
+                                             const Eigen::Isometry3d& T_gt_lidar,
+                                             double max_line_jitter) {
   const Eigen::Isometry3d T_end_inv = (PoseAt(truth, scan.time_end) * T_gt_lidar).inverse();
   std::vector<Eigen::Vector3d> out;
   out.reserve(scan.points.size());
-  for (const ealio::LidarPoint& p : scan.points) {
+  const std::vector<std::uint8_t> rough =
+      max_line_jitter > 0.0 ? ealio::mapping::RoughAlongLines(scan, max_line_jitter)
+                            : std::vector<std::uint8_t>(scan.points.size(), 0);
+  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+    const ealio::LidarPoint& p = scan.points[i];
+    if (rough[i]) continue;
     const Eigen::Isometry3d T = T_end_inv * PoseAt(truth, p.time) * T_gt_lidar;
     out.push_back(T * p.p_lidar.cast<double>());
   }
@@ -203,8 +211,10 @@ int Run() {
   io::BagMessage msg;
   for (int k = 0; reader.Next(&msg);) {
     if (msg.kind != io::BagMessageKind::kLidar) continue;
-    const lio::PreparedScan scan =
-        prep.Prepare(msg.scan.time_end, CorrectedPoints(msg.scan, &truth, T_gt_lidar), normals);
+    const lio::PreparedScan scan = prep.Prepare(
+        msg.scan.time_end,
+        CorrectedPoints(msg.scan, &truth, T_gt_lidar, config.odometry.preprocess.max_line_jitter),
+        normals);
     const Eigen::Isometry3d T_true =
         PoseAt(&truth, msg.scan.time_end) * T_gt_lidar * T_imu_lidar.inverse();
     if (k >= FLAGS_start && (k - FLAGS_start) % FLAGS_every == 0) {

@@ -57,6 +57,10 @@ init:                            # static initialisation
 
 preprocess:
   point_stride: 1                # every k-th raw point is used (FAST-LIO's point_filter_num)
+  max_line_jitter: 0.3           # m; a point whose range jumps by more than this along its laser
+                                 # line (its second difference) is dropped:
+                                 # foliage, edges. 0.3: 4 sigmas of the VLP-16's 3 cm range
+                                 # noise in a second difference (docs/results.md); 0: off
   min_range: 1.0                 # m; the blind zone
   max_range: 150.0               # m
   voxel_size: 0.5                # m; downsampling grid

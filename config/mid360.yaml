@@ -57,6 +57,9 @@ init:                            # static initialisation
 
 preprocess:
   point_stride: 1                # every k-th raw point is used (FAST-LIO's point_filter_num)
+  max_line_jitter: 0.0           # m; a point whose range jumps by more than this along its laser
+                                 # line (its second difference) is dropped:
+                                 # foliage, edges (ring LiDARs, docs/results.md); 0: off
   min_range: 0.5                 # m; the blind zone
   max_range: 150.0               # m
   voxel_size: 0.5                # m; downsampling grid

@@ -106,6 +106,7 @@ void ReadImu(YamlReader& r, OdometryParams* p) {
 
 void ReadMapping(YamlReader& r, OdometryParams* p) {
   r.Read("preprocess.point_stride", &p->preprocess.point_stride);
+  r.Read("preprocess.max_line_jitter", &p->preprocess.max_line_jitter);
   r.Read("preprocess.min_range", &p->preprocess.min_range);
   r.Read("preprocess.max_range", &p->preprocess.max_range);
   r.Read("preprocess.voxel_size", &p->preprocess.voxel_size);
@@ -325,6 +326,7 @@ void CheckInputAndImuRanges(const RangeCheck& k, const Config& c) {
 
 void CheckMappingRanges(const RangeCheck& k, const OdometryParams& p) {
   k.AtLeast("preprocess.point_stride", p.preprocess.point_stride, 1);
+  k.NonNegative("preprocess.max_line_jitter", p.preprocess.max_line_jitter);
   k.NonNegative("preprocess.min_range", p.preprocess.min_range);
   k.Rule("preprocess.max_range", p.preprocess.max_range, "> preprocess.min_range",
          p.preprocess.max_range > p.preprocess.min_range);

@@ -77,6 +77,7 @@ void WriteImu(const OdometryParams& p, Writer* w) {
 
 void WriteMapping(const OdometryParams& p, Writer* w) {
   w->Put("preprocess.point_stride", p.preprocess.point_stride);
+  w->Put("preprocess.max_line_jitter", p.preprocess.max_line_jitter);
   w->Put("preprocess.min_range", p.preprocess.min_range);
   w->Put("preprocess.max_range", p.preprocess.max_range);
   w->Put("preprocess.voxel_size", p.preprocess.voxel_size);

@@ -348,12 +348,26 @@ void CopySolveReport(const SolveReport& report, Estimate* e) {
 
 // The scan's points, every `stride`-th (preprocess.point_stride), moved to its end time by
 // `motion` (the IMU's propagation, or the LiDAR-only constant velocity).
+// Points rough along their laser lines (preprocess.max_line_jitter) are dropped.
 template <typename Motion>
 std::vector<Eigen::Vector3d> UndistortedPoints(const LidarScan& scan, const Motion& motion,
-                                               int stride, const Eigen::Isometry3d& T_imu_lidar,
+                                               const mapping::PreprocessParams& preprocess,
+                                               const Eigen::Isometry3d& T_imu_lidar,
                                                ThreadPool* pool) {
-  return stride > 1 ? UndistortScan(ThinScan(scan, stride), motion, T_imu_lidar, pool)
-                    : UndistortScan(scan, motion, T_imu_lidar, pool);
+  const int stride = preprocess.point_stride;
+  const LidarScan thinned = stride > 1 ? ThinScan(scan, stride) : LidarScan();
+  const LidarScan& used = stride > 1 ? thinned : scan;
+  std::vector<Eigen::Vector3d> points = UndistortScan(used, motion, T_imu_lidar, pool);
+  if (preprocess.max_line_jitter > 0.0) {
+    const std::vector<std::uint8_t> rough =
+        mapping::RoughAlongLines(used, preprocess.max_line_jitter);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (!rough[i]) points[kept++] = points[i];
+    }
+    points.resize(kept);
+  }
+  return points;
 }
 
 // The scan's points in the world frame at the pose T_world_body.
@@ -382,8 +396,8 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
                             params_.zero_velocity)
                   .still;
   }
-  const std::vector<Eigen::Vector3d> points = UndistortedPoints(
-      scan, motion, params_.preprocess.point_stride, params_.T_imu_lidar, pool_.get());
+  const std::vector<Eigen::Vector3d> points =
+      UndistortedPoints(scan, motion, params_.preprocess, params_.T_imu_lidar, pool_.get());
   e.timings.undistort = MsSince(t0);
   const PreparedScan prepared = Prepare(scan.time_end, points, &e);
 
@@ -468,8 +482,8 @@ Estimate Odometry::ProcessLidarOnlyScan(const LidarScan& scan) {
   ReportDataProblems(scan, motion_model_.started() ? motion_model_.time() : scan.time_end,
                      &e.warnings);
   auto t0 = Clock::now();
-  const std::vector<Eigen::Vector3d> points = UndistortedPoints(
-      scan, motion_model_, params_.preprocess.point_stride, params_.T_imu_lidar, pool_.get());
+  const std::vector<Eigen::Vector3d> points =
+      UndistortedPoints(scan, motion_model_, params_.preprocess, params_.T_imu_lidar, pool_.get());
   e.timings.undistort = MsSince(t0);
   const PreparedScan prepared = Prepare(scan.time_end, points, &e);
 

@@ -1,6 +1,9 @@
 #include "mapping/preprocess.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -126,6 +129,66 @@ PreprocessedScan Preprocess(const std::vector<Eigen::Vector3d>& points_sensor,
 std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& points,
                                             double voxel_size) {
   return CellCentroids(PointGrid(points, voxel_size));
+}
+
+namespace {
+
+// Each point's previous and next point on its laser line, in the scan's order (-1: none).
+struct LineNeighbours {
+  std::vector<std::int32_t> prev, next;
+  double max_step = 0.0;  // s; a neighbour further away in time is a gap (a lost return)
+};
+
+LineNeighbours NeighboursAlongLines(const std::vector<LidarPoint>& pts) {
+  LineNeighbours nb;
+  nb.prev.assign(pts.size(), -1);
+  nb.next.assign(pts.size(), -1);
+  std::array<std::int32_t, 256> last;
+  last.fill(-1);
+  std::vector<double> steps;
+  steps.reserve(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    std::int32_t& l = last[pts[i].line];
+    if (l >= 0) {
+      nb.prev[i] = l;
+      nb.next[l] = static_cast<std::int32_t>(i);
+      steps.push_back(std::abs(pts[i].time - pts[l].time));
+    }
+    l = static_cast<std::int32_t>(i);
+  }
+  if (!steps.empty()) {
+    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+    nb.max_step = 2.0 * steps[steps.size() / 2];
+  }
+  return nb;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> RoughAlongLines(const LidarScan& scan, double max_jitter) {
+  const std::vector<LidarPoint>& pts = scan.points;
+  const std::size_t n = pts.size();
+  const LineNeighbours nb = NeighboursAlongLines(pts);
+  std::vector<double> range(n);
+  for (std::size_t i = 0; i < n; ++i) range[i] = pts[i].p_lidar.cast<double>().norm();
+  const auto near = [&](std::size_t i, std::int32_t j) {
+    return j >= 0 && std::abs(pts[i].time - pts[j].time) <= nb.max_step && std::isfinite(range[j]);
+  };
+  // The second difference of the range at each point, or the first where the point has one
+  // neighbour; a point with none is a return on no surface.
+  std::vector<std::uint8_t> rough(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(range[i])) continue;  // left to the filter
+    const bool a = near(i, nb.prev[i]), b = near(i, nb.next[i]);
+    double jump = std::numeric_limits<double>::infinity();
+    if (a && b) {
+      jump = std::abs(range[nb.prev[i]] - 2.0 * range[i] + range[nb.next[i]]);
+    } else if (a || b) {
+      jump = std::abs(range[i] - range[a ? nb.prev[i] : nb.next[i]]);
+    }
+    rough[i] = jump > max_jitter ? 1 : 0;
+  }
+  return rough;
 }
 
 std::vector<Eigen::Vector3d> ScanPoints(const LidarScan& scan) {

@@ -18,6 +18,12 @@ struct PreprocessParams {
   // Every k-th point of a scan is used, before undistortion (FAST-LIO's and iG-LIO's
   // point_filter_num); 1 keeps them all. Applied by lio/ (ThinScan), where the raw scan is.
   int point_stride = 1;
+  // A point whose range jumps by more than this (m) against the mean of its two neighbours on
+  // its laser line (the second difference of the range along the line) is not on a surface
+  // at the sensor's resolution: foliage, where each beam meets a leaf at another depth, or a
+  // silhouette's edge. Such points, and returns with no neighbour on their line, are dropped
+  // before downsampling (lio/, where the lines are; see RoughAlongLines). 0 keeps every point.
+  double max_line_jitter = 0.0;
   double min_range = 0.5;    // m; closer returns (the blind zone: the platform) are dropped
   double max_range = 150.0;  // m
   double voxel_size = 0.5;   // m, edge of the downsampling grid
@@ -71,5 +77,13 @@ std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& 
 
 // The scan's points as doubles, in order.
 std::vector<Eigen::Vector3d> ScanPoints(const LidarScan& scan);
+
+// For each point of `scan`, 1 where its range is rough along its laser line (see
+// PreprocessParams::max_line_jitter), else 0. The neighbours of a point are the previous and
+// the next point of the same line (LidarPoint::line) in the scan's order, closer in time than
+// twice the scan's median step between them. A point is rough where the second difference of
+// the range at it exceeds max_jitter (the first difference where it has one neighbour; a
+// point without both is always rough).
+std::vector<std::uint8_t> RoughAlongLines(const LidarScan& scan, double max_jitter);
 
 }  // namespace ealio::mapping

@@ -149,12 +149,12 @@ TEST(Config, OutOfRangeValuesNameTheKeyAndFile) {
     const char* value;
   };
   for (const Case& c :
-       {Case{"preprocess", "voxel_size", "-0.5"}, Case{"imu", "gravity", "0"},
-        Case{"imu", "acc_noise", "-1.0"}, Case{"degeneracy", "alpha", "2.0"},
-        Case{"estimator", "solver_iterations", "0"}, Case{"estimator", "window_size", "-3"},
-        Case{"map", "capacity", "1"}, Case{"map", "replace_range_ratio", "0.5"},
-        Case{"guard", "max_speed", "0"}, Case{"input", "lidar_topic", "\"\""},
-        Case{"input", "lidar_time_offset", "1.5"}}) {
+       {Case{"preprocess", "voxel_size", "-0.5"}, Case{"preprocess", "max_line_jitter", "-0.1"},
+        Case{"imu", "gravity", "0"}, Case{"imu", "acc_noise", "-1.0"},
+        Case{"degeneracy", "alpha", "2.0"}, Case{"estimator", "solver_iterations", "0"},
+        Case{"estimator", "window_size", "-3"}, Case{"map", "capacity", "1"},
+        Case{"map", "replace_range_ratio", "0.5"}, Case{"guard", "max_speed", "0"},
+        Case{"input", "lidar_topic", "\"\""}, Case{"input", "lidar_time_offset", "1.5"}}) {
     const std::string key = std::string(c.section) + "." + c.key;
     ExpectError(SimAviaWith(c.section, c.key, c.value), "key '" + key + "'");
   }

@@ -104,5 +104,32 @@ INSTANTIATE_TEST_SUITE_P(
       return name;
     });
 
+// The VLP-16's config drops the returns rough along their rings (preprocess.max_line_jitter:
+// the demo's trees' crowns); without the key every return within range is kept.
+TEST(ShippedRigs, TheVlp16ConfigDropsReturnsRoughAlongTheRings) {
+  sim::SequenceSpec spec;
+  spec.name = "rig_test";
+  spec.scene = "demo";
+  spec.sensor = "vlp16";
+  spec.duration = 7.0;
+  spec.seed = 11;
+  const testing::SimSequence seq = testing::CachedSequence(spec, "rig_vlp16");
+  Config config = LoadShippedConfig("config/botanic_garden_vlp16.yaml");
+  ASSERT_GT(config.odometry.preprocess.max_line_jitter, 0.0);
+  const auto kept_share = [&seq](const Config& c) {
+    double raw = 0.0, kept = 0.0;
+    for (const Estimate& e : testing::RunOdometry(seq.output.bag, c)) {
+      raw += e.points_raw;
+      kept += e.points_filtered;
+    }
+    return kept / raw;
+  };
+  const double with_filter = kept_share(config);
+  config.odometry.preprocess.max_line_jitter = 0.0;
+  const double without = kept_share(config);
+  EXPECT_LT(with_filter, without - 0.02);  // 4 % of the demo's returns
+  EXPECT_GT(with_filter, 0.3);  // the ground, the trunks and the walls stay
+}
+
 }  // namespace
 }  // namespace ealio::lio

@@ -142,5 +142,87 @@ TEST(PreprocessTest, ScanPointsConvertsInOrder) {
   EXPECT_EQ(pts[1], Vector3d(0.0, 0.25, 4.0));
 }
 
+// Two laser lines fired in turn (as a spinning LiDAR's rings are interleaved in its cloud),
+// each sweeping `n` beams 0.2 deg apart over a wall 20 m ahead, every `dt` s; `range(line, k)`
+// gives each beam's range (the wall alone: 20 m over the cosine of the azimuth).
+template <typename Range>
+LidarScan TwoLines(int n, Range range, double dt = 5.5e-5) {
+  LidarScan scan;
+  for (int k = 0; k < n; ++k) {
+    for (int line = 0; line < 2; ++line) {
+      const double az = (k - n / 2) * 0.2 * M_PI / 180.0;
+      const double el = (line == 0 ? -1.0 : 1.0) * M_PI / 180.0;
+      const double r = range(line, k);
+      LidarPoint p;
+      p.p_lidar =
+          (r * Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)))
+              .cast<float>();
+      p.time = k * dt;
+      p.line = static_cast<std::uint8_t>(line);
+      scan.points.push_back(p);
+    }
+  }
+  return scan;
+}
+
+double WallRange(int k, int n) { return 20.0 / std::cos((k - n / 2) * 0.2 * M_PI / 180.0); }
+
+TEST(RoughAlongLines, AWallWithTheSensorsNoiseIsSmooth) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.03);  // a VLP-16's range noise
+  const int n = 200;
+  const LidarScan scan = TwoLines(n, [&](int, int k) { return WallRange(k, n) + noise(rng); });
+  const std::vector<std::uint8_t> rough = RoughAlongLines(scan, 0.3);
+  ASSERT_EQ(rough.size(), scan.points.size());
+  // 0.3 m is four standard deviations of the noise's second difference (0.073 m); each line's
+  // two ends, with one neighbour, are judged on the first difference.
+  EXPECT_EQ(std::count(rough.begin(), rough.end(), 1), 0);
+}
+
+TEST(RoughAlongLines, FoliageDepthsAreRough) {
+  // Each beam meets a leaf at its own depth inside a crown (exponential, 1 m mean free path).
+  std::mt19937 rng(4);
+  std::exponential_distribution<double> depth(1.0);
+  const int n = 200;
+  const LidarScan scan =
+      TwoLines(n, [&](int line, int k) { return line == 1 ? 15.0 + depth(rng) : WallRange(k, n); });
+  const std::vector<std::uint8_t> rough = RoughAlongLines(scan, 0.3);
+  int crown = 0, wall = 0;
+  for (std::size_t i = 0; i < rough.size(); ++i) {
+    (scan.points[i].line == 1 ? crown : wall) += rough[i];
+  }
+  EXPECT_GT(crown, 0.8 * n);  // the crown's line: most beams
+  EXPECT_EQ(wall, 0);         // the wall's line, interleaved with it, untouched
+}
+
+TEST(RoughAlongLines, ASpikeMarksItselfAndItsTwoNeighboursOnly) {
+  const int n = 50;
+  const LidarScan scan = TwoLines(
+      n, [&](int line, int k) { return WallRange(k, n) + (line == 0 && k == 20 ? 1.0 : 0.0); });
+  const std::vector<std::uint8_t> rough = RoughAlongLines(scan, 0.3);
+  for (int k = 0; k < n; ++k) {
+    // Beam k of line 0 is point 2k: the spike jumps, and so do the beams either side of it,
+    // whose second differences it enters (by half its height).
+    const bool expected = k >= 19 && k <= 21;
+    EXPECT_EQ(rough[2 * k], expected ? 1 : 0) << "beam " << k;
+    EXPECT_EQ(rough[2 * k + 1], 0) << "beam " << k;
+  }
+}
+
+TEST(RoughAlongLines, ReturnsAloneOnTheirLineAreRough) {
+  const int n = 60;
+  // Line 1 returns only every tenth beam (a far, dark surface): no neighbour near in time.
+  LidarScan scan = TwoLines(n, [&](int, int k) { return WallRange(k, n); });
+  LidarScan sparse;
+  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+    if (scan.points[i].line == 0 || (i / 2) % 10 == 0) sparse.points.push_back(scan.points[i]);
+  }
+  const std::vector<std::uint8_t> rough = RoughAlongLines(sparse, 0.3);
+  for (std::size_t i = 0; i < sparse.points.size(); ++i) {
+    EXPECT_EQ(rough[i], sparse.points[i].line == 1 ? 1 : 0) << "point " << i;
+  }
+  EXPECT_TRUE(RoughAlongLines(LidarScan(), 0.3).empty());
+}
+
 }  // namespace
 }  // namespace ealio::mapping
