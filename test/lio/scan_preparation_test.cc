@@ -42,6 +42,28 @@ TEST(ScanPreparationTest, ExtrinsicMovesPointsCovariancesAndNormals) {
   }
 }
 
+// The preparation shares its grids, covariances and normals among a pool's threads (the
+// normals' cloud and grid are built beside the downsampling): the same bits for any thread
+// count.
+TEST(ScanPreparationTest, ThreadCountChangesNoBit) {
+  const std::vector<Eigen::Vector3d> cloud = mapping::test::CornerPoints(6.0, 8000, 2);
+  const mapping::PreprocessParams pre;
+  const mapping::NormalParams normals;
+  const Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const PreparedScan alone = ScanPreparation(pre, normals, T).Prepare(1.0, cloud, true);
+  ASSERT_GT(alone.stable_normals, 50);
+  for (int threads : {1, 2, 3}) {
+    ThreadPool pool(threads);
+    const PreparedScan shared = ScanPreparation(pre, normals, T, &pool).Prepare(1.0, cloud, true);
+    EXPECT_EQ(shared.body.points, alone.body.points) << threads;
+    EXPECT_EQ(shared.body.covariances, alone.body.covariances) << threads;
+    EXPECT_EQ(shared.body.has_covariance, alone.body.has_covariance) << threads;
+    EXPECT_EQ(shared.body.normals, alone.body.normals) << threads;
+    EXPECT_EQ(shared.body.stable_normal, alone.body.stable_normal) << threads;
+    EXPECT_EQ(shared.map_points, alone.map_points) << threads;
+  }
+}
+
 // preprocess.point_stride: points 0, k, 2k, ... with their own times; the scan's span kept.
 TEST(ScanPreparationTest, ThinScanKeepsEveryKthPoint) {
   LidarScan scan;
