@@ -128,7 +128,7 @@ TEST(ShippedRigs, TheVlp16ConfigDropsReturnsRoughAlongTheRings) {
   config.odometry.preprocess.max_line_jitter = 0.0;
   const double without = kept_share(config);
   EXPECT_LT(with_filter, without - 0.02);  // 4 % of the demo's returns
-  EXPECT_GT(with_filter, 0.3);  // the ground, the trunks and the walls stay
+  EXPECT_GT(with_filter, 0.3);             // the ground, the trunks and the walls stay
 }
 
 }  // namespace
