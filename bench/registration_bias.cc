@@ -79,15 +79,11 @@ std::vector<Eigen::Vector3d> CorrectedPoints(const ealio::LidarScan& scan,
   const Eigen::Isometry3d T_end_inv = (PoseAt(truth, scan.time_end) * T_gt_lidar).inverse();
   std::vector<Eigen::Vector3d> out;
   out.reserve(scan.points.size());
-  const std::vector<std::uint8_t> rough =
-      max_line_jitter > 0.0 ? ealio::mapping::RoughAlongLines(scan, max_line_jitter)
-                            : std::vector<std::uint8_t>(scan.points.size(), 0);
-  for (std::size_t i = 0; i < scan.points.size(); ++i) {
-    const ealio::LidarPoint& p = scan.points[i];
-    if (rough[i]) continue;
+  for (const ealio::LidarPoint& p : scan.points) {
     const Eigen::Isometry3d T = T_end_inv * PoseAt(truth, p.time) * T_gt_lidar;
     out.push_back(T * p.p_lidar.cast<double>());
   }
+  if (max_line_jitter > 0.0) ealio::mapping::DropRoughAlongLines(scan, max_line_jitter, &out);
   return out;
 }
 

@@ -346,18 +346,6 @@ void CopySolveReport(const SolveReport& report, Estimate* e) {
   e->timings.marginalize = report.marginalize_ms;
 }
 
-// Removes the points of `scan` (and of `points`, one per scan point) that are rough along
-// their laser lines (preprocess.max_line_jitter, mapping::RoughAlongLines).
-void DropRoughAlongLines(const LidarScan& scan, double max_jitter,
-                         std::vector<Eigen::Vector3d>* points) {
-  const std::vector<std::uint8_t> rough = mapping::RoughAlongLines(scan, max_jitter);
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < points->size(); ++i) {
-    if (!rough[i]) (*points)[kept++] = (*points)[i];
-  }
-  points->resize(kept);
-}
-
 // The scan's points, every `stride`-th (preprocess.point_stride) and those smooth along their
 // lines, moved to its end time by `motion` (the IMU's propagation, or the LiDAR-only
 // constant velocity).
@@ -371,7 +359,7 @@ std::vector<Eigen::Vector3d> UndistortedPoints(const LidarScan& scan, const Moti
   const LidarScan& used = stride > 1 ? thinned : scan;
   std::vector<Eigen::Vector3d> points = UndistortScan(used, motion, T_imu_lidar, pool);
   if (preprocess.max_line_jitter > 0.0) {
-    DropRoughAlongLines(used, preprocess.max_line_jitter, &points);
+    mapping::DropRoughAlongLines(used, preprocess.max_line_jitter, &points);
   }
   return points;
 }

@@ -139,11 +139,11 @@ class Odometry {
   // The prior on the scan's predicted pose (null until the model has a velocity).
   std::unique_ptr<factors::PosePriorFactor> MotionPrior(const Eigen::Isometry3d& predicted,
                                                         double time) const;
-  // After the solve: the degeneracy assessment of `scored`'s terms and the (gated) map update,
-  // which an unregistered scan makes only while the first scans build the map.
   // The scan's degeneracy assessment and map update after its solve (`report`); a start scan
   // the IMU carried (`registered_scan` false) is assessed at its pose from a fresh association.
   void LayScan(const SolveReport& report, bool registered_scan, const BodyScan& body, Estimate* e);
+  // After the solve: the degeneracy assessment of `scored`'s terms and the (gated) map update,
+  // which an unregistered scan makes only while the first scans build the map.
   void AssessAndUpdateMap(const SolveReport& scored, bool registered, const BodyScan& body,
                           double hessian_ms, Estimate* e);
   std::vector<ImuSample> ImuCovering(double t0, double t1, std::vector<std::string>* warnings);

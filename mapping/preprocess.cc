@@ -191,6 +191,16 @@ std::vector<std::uint8_t> RoughAlongLines(const LidarScan& scan, double max_jitt
   return rough;
 }
 
+void DropRoughAlongLines(const LidarScan& scan, double max_jitter,
+                         std::vector<Eigen::Vector3d>* points) {
+  const std::vector<std::uint8_t> rough = RoughAlongLines(scan, max_jitter);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < points->size(); ++i) {
+    if (!rough[i]) (*points)[kept++] = (*points)[i];
+  }
+  points->resize(kept);
+}
+
 std::vector<Eigen::Vector3d> ScanPoints(const LidarScan& scan) {
   std::vector<Eigen::Vector3d> out;
   out.reserve(scan.points.size());

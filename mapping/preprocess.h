@@ -86,4 +86,8 @@ std::vector<Eigen::Vector3d> ScanPoints(const LidarScan& scan);
 // point without both is always rough).
 std::vector<std::uint8_t> RoughAlongLines(const LidarScan& scan, double max_jitter);
 
+// Removes from `points` (one per point of `scan`, in its order) those RoughAlongLines marks.
+void DropRoughAlongLines(const LidarScan& scan, double max_jitter,
+                         std::vector<Eigen::Vector3d>* points);
+
 }  // namespace ealio::mapping
