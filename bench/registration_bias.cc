@@ -201,7 +201,8 @@ int Run() {
   input.imu_topic.clear();
   input.gt_topic.clear();
   io::BagReader reader(FLAGS_sequence + "/sequence.bag", input);
-  std::deque<std::vector<Eigen::Vector3d>> recent;  // the last scans' points, world frame
+  // The last scans' points, world frame, and where each scan was measured from.
+  std::deque<std::pair<std::vector<Eigen::Vector3d>, Eigen::Vector3d>> recent;
   Offsets offsets;
   PullByRegion pull;
   io::BagMessage msg;
@@ -214,8 +215,10 @@ int Run() {
     const Eigen::Isometry3d T_true =
         PoseAt(&truth, msg.scan.time_end) * T_gt_lidar * T_imu_lidar.inverse();
     if (k >= FLAGS_start && (k - FLAGS_start) % FLAGS_every == 0) {
-      ealio::mapping::VoxelMap map(config.odometry.map);
-      for (const auto& points : recent) map.Insert(points);
+      ealio::mapping::VoxelMap map(lio::MapParams(config.odometry));
+      for (const auto& [points, origin] : recent) {
+        map.Insert(points, origin, ealio::mapping::RangeTrade::kRefused);
+      }
       if (FLAGS_breakdown) pull.Add(scan.body, map, T_true, config.odometry);
       if (FLAGS_information) {
         PrintPositionInformation(estimator, scan.body, map, T_true,
@@ -235,7 +238,7 @@ int Run() {
     std::vector<Eigen::Vector3d> world;
     world.reserve(scan.map_points.size());
     for (const Eigen::Vector3d& p : scan.map_points) world.push_back(T_true * p);
-    recent.push_back(std::move(world));
+    recent.emplace_back(std::move(world), T_true * scan.body.sensor_origin);
     if (static_cast<int>(recent.size()) > FLAGS_window) recent.pop_front();
     ++k;
   }

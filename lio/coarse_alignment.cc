@@ -25,7 +25,7 @@ OdometryParams CoarseAlignment::Coarse(const OdometryParams& params, double scal
 }
 
 CoarseAlignment::CoarseAlignment(const OdometryParams& params, double scale, ThreadPool* pool)
-    : params_(Coarse(params, scale)), map_(params_.map), estimator_(params_, pool) {}
+    : params_(Coarse(params, scale)), map_(MapParams(params_)), estimator_(params_, pool) {}
 
 void CoarseAlignment::Align(const BodyScan& scan, int max_rounds, factors::PosePriorFactor* prior,
                             Eigen::Isometry3d* T_world_body) const {

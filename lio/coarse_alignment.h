@@ -26,8 +26,11 @@ class CoarseAlignment {
   // that map is empty or the scan finds too few correspondences in it).
   void Align(const BodyScan& scan, int max_rounds, factors::PosePriorFactor* prior,
              Eigen::Isometry3d* T_world_body) const;
-  // The points the map took, in the world frame.
-  void Insert(const std::vector<Eigen::Vector3d>& points_world) { map_.Insert(points_world); }
+  // The points the map took, in the world frame, measured from `origin` (the sensor's world
+  // position).
+  void Insert(const std::vector<Eigen::Vector3d>& points_world, const Eigen::Vector3d& origin) {
+    map_.Insert(points_world, origin, mapping::RangeTrade::kRefused);
+  }
 
  private:
   static OdometryParams Coarse(const OdometryParams& params, double scale);

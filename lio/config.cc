@@ -131,6 +131,7 @@ void ReadMapping(YamlReader& r, OdometryParams* p) {
   r.Read("correspondence.plane_radius", &p->correspondence.plane_radius);
   r.Read("correspondence.plane_max_residual", &p->correspondence.plane_max_residual);
   r.Read("correspondence.plane_max_voxel_angle_deg", &p->correspondence.plane_max_voxel_angle_deg);
+  r.Read("correspondence.range_sigma", &p->correspondence.range_sigma);
 }
 
 void ReadEstimator(YamlReader& r, OdometryParams* p) {
@@ -353,6 +354,7 @@ void CheckMappingRanges(const RangeCheck& k, const OdometryParams& p) {
   k.Positive("correspondence.plane_max_residual", p.correspondence.plane_max_residual);
   k.Within("correspondence.plane_max_voxel_angle_deg", p.correspondence.plane_max_voxel_angle_deg,
            0.0, 90.0);
+  k.Within("correspondence.range_sigma", p.correspondence.range_sigma, 0.0, 1.0);
 }
 
 void CheckEstimatorRanges(const RangeCheck& k, const EstimatorParams& e) {

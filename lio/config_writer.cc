@@ -100,6 +100,7 @@ void WriteMapping(const OdometryParams& p, Writer* w) {
   w->Put("correspondence.plane_radius", p.correspondence.plane_radius);
   w->Put("correspondence.plane_max_residual", p.correspondence.plane_max_residual);
   w->Put("correspondence.plane_max_voxel_angle_deg", p.correspondence.plane_max_voxel_angle_deg);
+  w->Put("correspondence.range_sigma", p.correspondence.range_sigma);
 }
 
 void WriteEstimator(const EstimatorParams& e, Writer* w) {

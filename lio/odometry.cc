@@ -41,7 +41,7 @@ Odometry::Odometry(const OdometryParams& params)
       estimator_(params, pool_.get()),
       guard_(params.guard),
       policy_(params.map_update),
-      map_(params.map) {
+      map_(MapParams(params)) {
   if (params.lidar_only.enabled && params.lidar_only.coarse_scale > 1.0) {
     coarse_ =
         std::make_unique<CoarseAlignment>(params, params.lidar_only.coarse_scale, pool_.get());
@@ -499,7 +499,11 @@ Estimate Odometry::ProcessLidarOnlyScan(const LidarScan& scan) {
                          "too few LiDAR correspondences; constant-velocity prediction only");
   }
   AssessAndUpdateMap(report, report.lidar_used, prepared.body, 0.0, &e);
-  if (coarse_ && e.inserted) coarse_->Insert(WorldPoints(prepared.body, MapPose(e.time, e.state)));
+  if (coarse_ && e.inserted) {
+    const Eigen::Isometry3d T_world_body = MapPose(e.time, e.state);
+    coarse_->Insert(WorldPoints(prepared.body, T_world_body),
+                    T_world_body * prepared.body.sensor_origin);
+  }
   e.timings.total = MsSince(t_start);
   return e;
 }
@@ -616,11 +620,15 @@ void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
   const Eigen::Isometry3d T_world_body = MapPose(body.time, e->state);
   const Eigen::Matrix3d R = T_world_body.linear();
   std::vector<Eigen::Vector3d> points_world = WorldPoints(body, T_world_body);
+  // Where the LiDAR measured from: the map keeps it for the plane fits' range-noise
+  // correction, and lets full voxels trade far views for this scan's nearer ones only when
+  // the scan is conditioned well in both blocks (MayTradeViews).
+  const Eigen::Vector3d origin = T_world_body * body.sensor_origin;
 
   const bool aware = params_.map_update.mode == degeneracy::MapUpdateMode::kDegeneracyAware;
   mapping::InsertStats stats;
   if (!aware) {
-    stats = map_.Insert(points_world);
+    stats = map_.Insert(points_world, origin, mapping::RangeTrade::kRefused);
   } else {
     // A scan without an assessment (the bootstrap) or forced past the gate enters at the
     // lowest confidence the gate accepts: at 1.0 its voxels would be protected from every
@@ -649,10 +657,9 @@ void Odometry::UpdateMap(const BodyScan& body, Estimate* e) {
       d.confidence = verdict.confidence;
       return d;
     };
-    // Where the LiDAR measured from, given only to let full voxels trade far views for this
-    // scan's nearer ones: a scan conditioned well in both blocks.
-    stats = MayTradeViews(*e) ? map_.Insert(points_world, T_world_body * body.sensor_origin, decide)
-                              : map_.Insert(points_world, decide);
+    stats = map_.Insert(
+        points_world, origin, decide,
+        MayTradeViews(*e) ? mapping::RangeTrade::kAllowed : mapping::RangeTrade::kRefused);
   }
   e->inserted = stats.points_added + stats.points_replacing > 0;
   e->degeneracy.voxels_created = stats.created;

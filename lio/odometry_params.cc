@@ -14,6 +14,12 @@ const char* ToString(Mode mode) {
   return "?";
 }
 
+mapping::VoxelMapParams MapParams(const OdometryParams& params) {
+  mapping::VoxelMapParams map = params.map;
+  map.keep_beams = params.correspondence.range_sigma > 0.0;
+  return map;
+}
+
 void ApplyMode(Mode mode, OdometryParams* params) {
   params->estimator.mode = mode;
   params->map_update.mode = mode == Mode::kFull ? degeneracy::MapUpdateMode::kDegeneracyAware

@@ -150,4 +150,8 @@ struct OdometryParams {
 // Applies the mode to the dependent switches (angle residual, map-update policy, Hessian).
 void ApplyMode(Mode mode, OdometryParams* params);
 
+// The voxel map's parameters: `map`, keeping the points' beam directions when the plane fits
+// correct for the range noise (correspondence.range_sigma), which needs them.
+mapping::VoxelMapParams MapParams(const OdometryParams& params);
+
 }  // namespace ealio::lio

@@ -6,7 +6,7 @@ PoseDegeneracy::PoseDegeneracy(const OdometryParams& params)
     : params_(params),
       preparation_(params.preprocess, params.normals, params.T_imu_lidar),
       estimator_(params),
-      map_(params.map) {}
+      map_(MapParams(params)) {}
 
 PoseDegeneracyResult PoseDegeneracy::Add(double time,
                                          const std::vector<Eigen::Vector3d>& points_lidar,
@@ -30,7 +30,7 @@ PoseDegeneracyResult PoseDegeneracy::Add(double time,
   std::vector<Eigen::Vector3d> points_world;
   points_world.reserve(prepared.body.points.size());
   for (const Eigen::Vector3d& p : prepared.body.points) points_world.push_back(T_world_body * p);
-  map_.Insert(points_world);
+  map_.Insert(points_world, T_world_lidar.translation(), mapping::RangeTrade::kRefused);
   return r;
 }
 

@@ -6,10 +6,16 @@
 #include <string>
 
 #include "mapping/covariance.h"
+#include "mapping/direction_code.h"
 #include "mapping/mapping_error.h"
 
 namespace ealio::mapping {
 namespace {
+
+// The noise-corrected scatter must still span a plane: its second eigenvalue at least this many
+// times the magnitude of its smallest. Below, what the correction leaves is the sampling noise of
+// a handful of points, not a surface.
+constexpr double kResolvedPlaneRatio = 2.0;
 
 // The 7 voxels of the GICP search: own, then the 6 face neighbours.
 constexpr int kNearby7[7][3] = {{0, 0, 0}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
@@ -74,6 +80,8 @@ CorrespondenceSearch::CorrespondenceSearch(const VoxelMap& map, const Correspond
           "plane_radius must be in (0, voxel_size], got " + std::to_string(params_.plane_radius));
   require(std::isfinite(params_.plane_max_residual) && params_.plane_max_residual > 0.0,
           "plane_max_residual must be positive");
+  require(std::isfinite(params_.range_sigma) && params_.range_sigma >= 0.0,
+          "range_sigma must be finite and >= 0");
   require(std::isfinite(params_.plane_max_voxel_angle_deg) &&
               params_.plane_max_voxel_angle_deg >= 0.0 && params_.plane_max_voxel_angle_deg < 90.0,
           "plane_max_voxel_angle_deg must be in [0, 90)");
@@ -110,7 +118,8 @@ bool CorrespondenceSearch::FindGicpTarget(const Eigen::Vector3d& p_world, GicpTa
 
 int CorrespondenceSearch::FindNearest(const Eigen::Vector3d& p_world, int k, double radius,
                                       std::array<Eigen::Vector3d, kMaxPlaneNeighbors>* points,
-                                      std::array<double, kMaxPlaneNeighbors>* d2s) const {
+                                      std::array<double, kMaxPlaneNeighbors>* d2s,
+                                      std::array<std::uint32_t, kMaxPlaneNeighbors>* beams) const {
   const double size = map_.params().voxel_size;
   if (k < 1 || k > kMaxPlaneNeighbors || !(radius > 0.0) || radius > size) {
     throw MappingError(
@@ -148,10 +157,12 @@ int CorrespondenceSearch::FindNearest(const Eigen::Vector3d& p_world, int k, dou
       while (j > 0 && (*d2s)[j - 1] > d2) {
         (*d2s)[j] = (*d2s)[j - 1];
         (*points)[j] = (*points)[j - 1];
+        if (beams != nullptr) (*beams)[j] = (*beams)[j - 1];
         --j;
       }
       (*d2s)[j] = d2;
       (*points)[j] = q;
+      if (beams != nullptr) (*beams)[j] = v.beams ? v.beams[i] : kUnknownDirection;
       if (found < k) ++found;
       if (found == k) worst = (*d2s)[k - 1];
     }
@@ -163,13 +174,20 @@ bool CorrespondenceSearch::FitPlane(const Eigen::Vector3d& p_world, PlaneTarget*
   *out = PlaneTarget();
   std::array<Eigen::Vector3d, kMaxPlaneNeighbors> pts;
   std::array<double, kMaxPlaneNeighbors> d2s;
+  std::array<std::uint32_t, kMaxPlaneNeighbors> beams;
   const int k = params_.plane_k;
-  out->num_points = FindNearest(p_world, k, params_.plane_radius, &pts, &d2s);
+  const bool correct = params_.range_sigma > 0.0;
+  out->num_points =
+      FindNearest(p_world, k, params_.plane_radius, &pts, &d2s, correct ? &beams : nullptr);
   if (out->num_points < k) return false;
   MomentSums sums(pts[0]);
   for (int i = 0; i < k; ++i) sums.Add(pts[i]);
-  const SurfaceShape shape = AnalyzeCovariance(sums.Covariance(), /*fast=*/true);
+  const Eigen::Matrix3d covariance = sums.Covariance();
+  const SurfaceShape shape = AnalyzeCovariance(covariance, /*fast=*/true);
   out->normal = shape.normal;
+  if (correct) {
+    if (const auto n = NoiseCorrectedNormal(beams, k, covariance)) out->normal = *n;
+  }
   out->centroid = sums.Mean();
   out->offset = -out->normal.dot(out->centroid);
   out->nearest = pts[0];
@@ -183,6 +201,26 @@ bool CorrespondenceSearch::FitPlane(const Eigen::Vector3d& p_world, PlaneTarget*
   out->valid = out->max_residual <= params_.plane_max_residual && shape.eigenvalues(1) > tiny &&
                AgreesWithVoxel(*out);
   return out->valid;
+}
+
+std::optional<Eigen::Vector3d> CorrespondenceSearch::NoiseCorrectedNormal(
+    const std::array<std::uint32_t, kMaxPlaneNeighbors>& beams, int k,
+    const Eigen::Matrix3d& covariance) const {
+  // Independent noise e_i along the unit beams u_i adds, in expectation, (k - 1) / k^2 *
+  // sigma^2 * sum u_i u_i^T to the scatter about the mean (the covariance divided by k).
+  Eigen::Matrix3d noise = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < k; ++i) {
+    Eigen::Vector3d u;
+    if (!DecodeDirection(beams[i], &u)) return std::nullopt;
+    noise += u * u.transpose();
+  }
+  const double sigma2 = params_.range_sigma * params_.range_sigma;
+  const double scale = sigma2 * (k - 1) / (static_cast<double>(k) * k);
+  const SurfaceShape shape = AnalyzeCovariance(covariance - scale * noise, /*fast=*/true);
+  if (!(shape.eigenvalues(1) > kResolvedPlaneRatio * std::abs(shape.eigenvalues(0)))) {
+    return std::nullopt;
+  }
+  return shape.normal;
 }
 
 bool CorrespondenceSearch::AgreesWithVoxel(const PlaneTarget& plane) const {

@@ -8,6 +8,8 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <optional>
 
 #include <Eigen/Core>
 
@@ -34,6 +36,14 @@ struct CorrespondenceParams {
   // edge fit a plane through the line; that plane cuts the surfaces and pins the position
   // along them (measured: most of the axial information in a uniform tunnel).
   double plane_max_voxel_angle_deg = 0.0;
+  // m, the LiDAR's range noise (one standard deviation). Above 0 a plane fit takes that noise,
+  // which lies along each neighbour's beam, out of the neighbours' scatter before it finds the
+  // normal (an errors-in-variables correction): at grazing incidence, or along a scan line, the
+  // noise of a handful of points is as large as their spread across the surface and tilts a
+  // plain fit towards the beams. Needs the neighbours' beam directions (a map with
+  // VoxelMapParams::keep_beams, points inserted with their origin); without them, or where the
+  // corrected scatter resolves no plane, the plain fit stands. 0: off.
+  double range_sigma = 0.0;
 };
 
 struct GicpTarget {
@@ -74,16 +84,23 @@ class CorrespondenceSearch {
                  PlaneTarget* out) const;
   bool FindPlane(const Eigen::Vector3d& p_world, PlaneTarget* out) const;
 
-  // The up-to-k nearest map points within `radius` (<= the voxel size) of p, nearest first.
-  // Returns how many were found.
+  // The up-to-k nearest map points within `radius` (<= the voxel size) of p, nearest first,
+  // and, if `beams` is given, each one's beam direction (VoxelMap::Points::beams;
+  // kUnknownDirection without keep_beams). Returns how many were found.
   int FindNearest(const Eigen::Vector3d& p_world, int k, double radius,
                   std::array<Eigen::Vector3d, kMaxPlaneNeighbors>* points,
-                  std::array<double, kMaxPlaneNeighbors>* squared_distances) const;
+                  std::array<double, kMaxPlaneNeighbors>* squared_distances,
+                  std::array<std::uint32_t, kMaxPlaneNeighbors>* beams = nullptr) const;
 
   const CorrespondenceParams& params() const { return params_; }
 
  private:
   bool FitPlane(const Eigen::Vector3d& p_world, PlaneTarget* out) const;
+  // The normal of the k neighbours' scatter with their range noise taken out (range_sigma),
+  // or nothing when a neighbour's beam is unknown or the corrected scatter resolves no plane.
+  std::optional<Eigen::Vector3d> NoiseCorrectedNormal(
+      const std::array<std::uint32_t, kMaxPlaneNeighbors>& beams, int k,
+      const Eigen::Matrix3d& covariance) const;
   bool AgreesWithVoxel(const PlaneTarget& plane) const;
 
   const VoxelMap& map_;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mapping/covariance.h"
+#include "mapping/direction_code.h"
 #include "mapping/mapping_error.h"
 
 namespace ealio::mapping {
@@ -51,6 +52,7 @@ VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
   voxels_.reserve(capacity);
   point_pool_.reserve(capacity * params_.max_points_per_voxel);
   stamp_pool_.reserve(capacity * params_.max_points_per_voxel);
+  if (params_.keep_beams) beam_pool_.reserve(capacity * params_.max_points_per_voxel);
   if (KeepsRanges()) range_pool_.reserve(capacity * params_.max_points_per_voxel);
   slot_keys_.reserve(capacity);
   slot_counts_.reserve(capacity);
@@ -68,6 +70,7 @@ int VoxelMap::AddSlot() {
   voxels_.emplace_back();
   point_pool_.resize(points * params_.max_points_per_voxel);
   stamp_pool_.resize(points * params_.max_points_per_voxel);
+  if (params_.keep_beams) beam_pool_.resize(points * params_.max_points_per_voxel);
   if (KeepsRanges()) range_pool_.resize(points * params_.max_points_per_voxel);
   slot_keys_.emplace_back();
   slot_counts_.push_back(0);
@@ -106,24 +109,29 @@ InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world) {
 
 InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
                              const VoxelDecider& decide) {
-  return InsertFrom(points_world, nullptr, decide);
+  return InsertFrom(points_world, nullptr, /*ranged=*/false, decide);
 }
 
 InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
-                             const Eigen::Vector3d& origin) {
-  return Insert(points_world, origin, [](const Voxel* existing) {
-    return VoxelDecision{VoxelDecision::Action::kInsert, existing ? existing->confidence : 1.0};
-  });
+                             const Eigen::Vector3d& origin, RangeTrade trade) {
+  return Insert(
+      points_world, origin,
+      [](const Voxel* existing) {
+        return VoxelDecision{VoxelDecision::Action::kInsert, existing ? existing->confidence : 1.0};
+      },
+      trade);
 }
 
 InsertStats VoxelMap::Insert(const std::vector<Eigen::Vector3d>& points_world,
-                             const Eigen::Vector3d& origin, const VoxelDecider& decide) {
+                             const Eigen::Vector3d& origin, const VoxelDecider& decide,
+                             RangeTrade trade) {
   if (!origin.allFinite()) throw MappingError("VoxelMap::Insert: the origin is not finite");
-  return InsertFrom(points_world, &origin, decide);
+  return InsertFrom(points_world, &origin, KeepsRanges() && trade == RangeTrade::kAllowed, decide);
 }
 
 InsertStats VoxelMap::InsertFrom(const std::vector<Eigen::Vector3d>& points_world,
-                                 const Eigen::Vector3d* origin, const VoxelDecider& decide) {
+                                 const Eigen::Vector3d* origin, bool ranged,
+                                 const VoxelDecider& decide) {
   if (!decide) throw MappingError("VoxelMap::Insert: the decider is empty");
   ++insert_calls_;
   InsertStats stats;
@@ -165,7 +173,7 @@ InsertStats VoxelMap::InsertFrom(const std::vector<Eigen::Vector3d>& points_worl
     } else {
       slot = AcquireSlot(key, bucket, &stats);
     }
-    AddPoints(slot, begin, end, points_world, origin, &stats);
+    AddPoints(slot, begin, end, points_world, origin, ranged, &stats);
     voxels_[slot].confidence = decision.confidence;
     voxels_[slot].last_used = insert_calls_;
     PushFront(slot);
@@ -212,12 +220,12 @@ void VoxelMap::ResetVoxel(int slot, const VoxelKey& key) {
 }
 
 void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::Vector3d>& points,
-                         const Eigen::Vector3d* origin, InsertStats* stats) {
+                         const Eigen::Vector3d* origin, bool ranged, InsertStats* stats) {
   Voxel& v = voxels_[slot];
   Eigen::Vector3f* offsets = PointsOf(slot);
   std::uint32_t* stamps = StampsOf(slot);
-  // Without an origin a point's range is unknown: it is never replaced and never replaces.
-  const bool ranged = KeepsRanges() && origin != nullptr;
+  // Without a range (no origin, or the call may not trade) a point is never replaced and never
+  // replaces.
   const int before = v.num_points;
   int replaced = 0;
   for (int j = begin; j < end; ++j) {
@@ -233,8 +241,9 @@ void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::
     }
     const float range =
         ranged ? static_cast<float>((p - *origin).norm()) : std::numeric_limits<float>::infinity();
+    const std::uint32_t beam = origin != nullptr ? EncodeDirection(p - *origin) : kUnknownDirection;
     if (v.full()) {
-      if (ReplaceFarthest(slot, offset, range)) {
+      if (ReplaceFarthest(slot, offset, range, beam)) {
         ++replaced;
       } else {
         ++stats->points_capped;
@@ -243,6 +252,7 @@ void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::
     }
     offsets[v.num_points] = offset;
     stamps[v.num_points] = stamps_;
+    if (params_.keep_beams) BeamsOf(slot)[v.num_points] = beam;
     if (KeepsRanges()) RangesOf(slot)[v.num_points] = range;
     // Welford: the scatter update uses the deviations before and after the mean moves.
     ++v.num_points;
@@ -261,7 +271,8 @@ void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::
   }
 }
 
-bool VoxelMap::ReplaceFarthest(int slot, const Eigen::Vector3f& offset, float range) {
+bool VoxelMap::ReplaceFarthest(int slot, const Eigen::Vector3f& offset, float range,
+                               std::uint32_t beam) {
   const Voxel& v = voxels_[slot];
   float* ranges = RangesOf(slot);
   std::uint32_t* stamps = StampsOf(slot);
@@ -277,6 +288,7 @@ bool VoxelMap::ReplaceFarthest(int slot, const Eigen::Vector3f& offset, float ra
   PointsOf(slot)[farthest] = offset;
   stamps[farthest] = stamps_;
   ranges[farthest] = range;
+  if (params_.keep_beams) BeamsOf(slot)[farthest] = beam;
   return true;
 }
 
@@ -338,6 +350,7 @@ std::size_t VoxelMap::BytesPerVoxel() const {
   return sizeof(Voxel) + sizeof(VoxelKey) + 3 * sizeof(std::int32_t) +
          static_cast<std::size_t>(params_.max_points_per_voxel) *
              (sizeof(Eigen::Vector3f) + sizeof(std::uint32_t) +
+              (params_.keep_beams ? sizeof(std::uint32_t) : 0) +
               (KeepsRanges() ? sizeof(float) : 0));
 }
 

@@ -47,6 +47,10 @@ struct VoxelMapParams {
   // surface are often its farthest, sparsest and noisiest; without this they fill its voxels
   // for good. Needs the sensor's position (Insert with an origin).
   double replace_range_ratio = 0.0;
+  // Each point keeps the direction of the beam that measured it (4 bytes, from Insert's
+  // origin): what a plane fit needs to take the range noise out of its neighbours
+  // (CorrespondenceParams::range_sigma).
+  bool keep_beams = false;
   // Eigenvalues (ascending: along the normal first) of the regularised covariance, m^2.
   Eigen::Vector3d plane_eigenvalues{1e-3, 1.0, 1.0};
 };
@@ -66,6 +70,10 @@ struct VoxelDecision {
 // VoxelMapParams::replace_range_ratio), yet its confidence and stamp still follow the
 // decision, so q_v keeps tracking the scans that observe it.
 using VoxelDecider = std::function<VoxelDecision(const Voxel* existing)>;
+
+// Whether an Insert call's points may trade with the points of full voxels
+// (VoxelMapParams::replace_range_ratio).
+enum class RangeTrade { kAllowed, kRefused };
 
 // Counts of one Insert call. Voxel counts: created + replaced + updated + refused = voxels
 // touched; `evicted` counts the creations that had to evict the LRU voxel.
@@ -99,13 +107,15 @@ class VoxelMap {
   InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world, const VoxelDecider& decide);
   // The plain map update: every voxel takes the points; q_v stays 1.
   InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world);
-  // The same two, the points measured from `origin` (the sensor's world position): their
-  // ranges let a full voxel replace a farther-measured point (replace_range_ratio). Points
-  // inserted without an origin are never replaced and never replace.
+  // The same two, the points measured from `origin` (the sensor's world position): with
+  // keep_beams each point keeps its beam's direction. With RangeTrade::kAllowed their ranges let a
+  // full voxel replace a farther-measured point (replace_range_ratio); points inserted without an
+  // origin or with kRefused are never replaced and never replace.
   InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world,
-                     const Eigen::Vector3d& origin, const VoxelDecider& decide);
+                     const Eigen::Vector3d& origin, const VoxelDecider& decide,
+                     RangeTrade trade = RangeTrade::kAllowed);
   InsertStats Insert(const std::vector<Eigen::Vector3d>& points_world,
-                     const Eigen::Vector3d& origin);
+                     const Eigen::Vector3d& origin, RangeTrade trade = RangeTrade::kAllowed);
   // Insert calls that had at least one point to place (every such call touches a voxel, so
   // it is the count of calls with created + replaced + updated + refused > 0). The points a
   // call adds carry its number, 1, 2, ..., in Voxel::stamps; Clear() does not restart it.
@@ -119,11 +129,14 @@ class VoxelMap {
   struct Points {
     const Eigen::Vector3f* offsets = nullptr;  // from the voxel's centre
     int count = 0;
+    // Each point's beam direction (EncodeDirection; kUnknownDirection if inserted without an
+    // origin), or nullptr without keep_beams.
+    const std::uint32_t* beams = nullptr;
   };
   Points FindPoints(const VoxelKey& key) const {
     const std::int32_t slot = SlotOf(key);
     if (slot < 0) return {};
-    return {PointsOf(slot), slot_counts_[slot]};
+    return {PointsOf(slot), slot_counts_[slot], params_.keep_beams ? BeamsOf(slot) : nullptr};
   }
   const Voxel* FindPoint(const Eigen::Vector3d& p_world) const;
   bool KeyOfPoint(const Eigen::Vector3d& p_world, VoxelKey* key) const {
@@ -184,21 +197,28 @@ class VoxelMap {
   std::uint32_t* StampsOf(int slot) {
     return stamp_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel;
   }
+  std::uint32_t* BeamsOf(int slot) {
+    return beam_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel;
+  }
+  const std::uint32_t* BeamsOf(int slot) const {
+    return beam_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel;
+  }
   float* RangesOf(int slot) {
     return range_pool_.data() + static_cast<std::size_t>(slot) * params_.max_points_per_voxel;
   }
   bool KeepsRanges() const { return params_.replace_range_ratio > 0.0; }
+  // `origin` may be nullptr (unknown); `ranged`: the points keep their ranges and may trade.
   InsertStats InsertFrom(const std::vector<Eigen::Vector3d>& points_world,
-                         const Eigen::Vector3d* origin, const VoxelDecider& decide);
+                         const Eigen::Vector3d* origin, bool ranged, const VoxelDecider& decide);
   int AcquireSlot(const VoxelKey& key, std::size_t bucket, InsertStats* stats);
   // The next unused slot, its arrays grown to hold it (within their reserved capacity).
   int AddSlot();
   void ResetVoxel(int slot, const VoxelKey& key);
   void AddPoints(int slot, int begin, int end, const std::vector<Eigen::Vector3d>& points,
-                 const Eigen::Vector3d* origin, InsertStats* stats);
-  // Puts `offset` (measured from `range`) in place of the farthest-measured point of a full
-  // voxel if replace_range_ratio allows; true if it did.
-  bool ReplaceFarthest(int slot, const Eigen::Vector3f& offset, float range);
+                 const Eigen::Vector3d* origin, bool ranged, InsertStats* stats);
+  // Puts `offset` (measured from `range` along `beam`) in place of the farthest-measured point of a
+  // full voxel if replace_range_ratio allows; true if it did.
+  bool ReplaceFarthest(int slot, const Eigen::Vector3f& offset, float range, std::uint32_t beam);
   // The mean and scatter of a voxel recomputed from its stored points.
   void RecomputeMoments(Voxel* v) const;
   // True when `offset` lies within min_point_spacing of one of the `count` stored offsets.
@@ -213,6 +233,7 @@ class VoxelMap {
   HugeVector<Voxel> voxels_;                       // the slots used, `capacity` reserved
   HugeVector<Eigen::Vector3f> point_pool_;         // max_points offsets per slot
   HugeVector<std::uint32_t> stamp_pool_;           // their stamps (a third of their size)
+  HugeVector<std::uint32_t> beam_pool_;            // their beam directions (keep_beams)
   HugeVector<float> range_pool_;                   // their ranges (replace_range_ratio > 0)
   HugeVector<std::int32_t> buckets_;               // slot index or -1
   HugeVector<VoxelKey> slot_keys_;                 // voxels_[slot].key

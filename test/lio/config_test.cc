@@ -154,7 +154,8 @@ TEST(Config, OutOfRangeValuesNameTheKeyAndFile) {
         Case{"degeneracy", "alpha", "2.0"}, Case{"estimator", "solver_iterations", "0"},
         Case{"estimator", "window_size", "-3"}, Case{"map", "capacity", "1"},
         Case{"map", "replace_range_ratio", "0.5"}, Case{"guard", "max_speed", "0"},
-        Case{"input", "lidar_topic", "\"\""}, Case{"input", "lidar_time_offset", "1.5"}}) {
+        Case{"input", "lidar_topic", "\"\""}, Case{"input", "lidar_time_offset", "1.5"},
+        Case{"correspondence", "range_sigma", "-0.02"}}) {
     const std::string key = std::string(c.section) + "." + c.key;
     ExpectError(SimAviaWith(c.section, c.key, c.value), "key '" + key + "'");
   }

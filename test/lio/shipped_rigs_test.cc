@@ -5,12 +5,14 @@
 #include <cmath>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "core/so3.h"
 #include "eval/evaluate.h"
+#include "sim/lidar_model.h"
 #include "sim/sequence.h"
 #include "sim_fixture.h"
 
@@ -129,6 +131,24 @@ TEST(ShippedRigs, TheVlp16ConfigDropsReturnsRoughAlongTheRings) {
   const double without = kept_share(config);
   EXPECT_LT(with_filter, without - 0.02);  // 4 % of the demo's returns
   EXPECT_GT(with_filter, 0.3);             // the ground, the trunks and the walls stay
+}
+
+// Each shipped config's plane fits correct for its LiDAR's range noise: the figure the
+// simulator draws that sensor's noise with, the datasheet's (correspondence.range_sigma).
+TEST(ShippedRigs, EachConfigCorrectsForItsLidarsRangeNoise) {
+  const std::vector<std::pair<const char*, const char*>> configs = {
+      {"config/sim_avia.yaml", "avia"},
+      {"config/avia.yaml", "avia"},
+      {"config/botanic_garden_avia.yaml", "avia"},
+      {"config/mid360.yaml", "mid360"},
+      {"config/velodyne.yaml", "vlp16"},
+      {"config/botanic_garden_vlp16.yaml", "vlp16"}};
+  for (const auto& [file, lidar] : configs) {
+    const Config config = LoadShippedConfig(file);
+    EXPECT_EQ(config.odometry.correspondence.range_sigma, sim::LidarPresetByName(lidar).range_sigma)
+        << file;
+    EXPECT_TRUE(MapParams(config.odometry).keep_beams) << file;
+  }
 }
 
 }  // namespace

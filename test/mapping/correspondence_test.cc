@@ -1,6 +1,7 @@
 #include "mapping/correspondence.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -250,6 +251,104 @@ TEST(CorrespondenceTest, GicpRulesPickTheExpectedVoxel) {
   p.gicp_rule = GicpTargetRule::kNearestMean;
   ASSERT_TRUE(CorrespondenceSearch(map, p).FindGicpTarget(q, &nearest));
   EXPECT_EQ(nearest.voxel->key, (VoxelKey{1, 0, 0}));
+}
+
+// Flat ground (z = 0) 8-13 m ahead of a sensor 1 m up, seen at grazing incidence along scan
+// lines (as a Livox's rosette or a ring LiDAR samples it): 40 lines a scan across the path,
+// points 2 cm apart along each, the sensor moving forward 10 cm a scan, each range off by
+// Gaussian noise along its beam. Across a line the only spread is that noise, and a plain fit
+// of five neighbours leans towards the beams.
+struct GroundScans {
+  std::vector<std::vector<Vector3d>> points;
+  std::vector<Vector3d> origins;
+};
+
+GroundScans ScanGroundAlongLines(double range_sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, range_sigma);
+  std::uniform_real_distribution<double> line_x(8.0, 13.0);
+  GroundScans scans;
+  for (int s = 0; s < 10; ++s) {
+    const Vector3d origin(0.1 * s, 0.0, 1.0);
+    std::vector<Vector3d> pts;
+    for (int line = 0; line < 40; ++line) {
+      const double x0 = line_x(rng);
+      for (double y = -2.0; y <= 2.0; y += 0.02) {
+        const Vector3d ray = Vector3d(x0 + 0.3 * std::sin(y), y, 0.0) - origin;
+        pts.push_back(origin + (ray.norm() + noise(rng)) * ray.normalized());
+      }
+    }
+    scans.points.push_back(pts);
+    scans.origins.push_back(origin);
+  }
+  return scans;
+}
+
+VoxelMap MapOfGroundScans(const GroundScans& scans, bool keep_beams) {
+  VoxelMapParams params = MapParams();
+  params.min_point_spacing = 0.05;  // as the Avia configs
+  params.keep_beams = keep_beams;
+  VoxelMap map(params);
+  for (std::size_t s = 0; s < scans.points.size(); ++s) {
+    map.Insert(scans.points[s], scans.origins[s], RangeTrade::kRefused);
+  }
+  return map;
+}
+
+// Mean tilt of the fitted ground normals (the true one is +z) along x, the beams' direction.
+double MeanTiltAlongX(const VoxelMap& map, double range_sigma) {
+  CorrespondenceParams params;
+  params.range_sigma = range_sigma;
+  const CorrespondenceSearch search(map, params);
+  double sum = 0.0;
+  int n = 0;
+  for (double x = 9.0; x <= 12.0; x += 0.05) {
+    for (double y = -1.5; y <= 1.5; y += 0.25) {
+      PlaneTarget plane;
+      if (!search.FindPlane(Vector3d(x, y, 0.0), &plane)) continue;
+      sum += plane.normal.z() > 0.0 ? plane.normal.x() : -plane.normal.x();
+      ++n;
+    }
+  }
+  EXPECT_GT(n, 500);
+  return sum / std::max(n, 1);
+}
+
+TEST(CorrespondenceTest, RangeNoiseCorrectionRemovesTheLeanOfFitsAlongScanLines) {
+  const VoxelMap map = MapOfGroundScans(ScanGroundAlongLines(0.02, 7), /*keep_beams=*/true);
+  const double plain = MeanTiltAlongX(map, 0.0);
+  const double corrected = MeanTiltAlongX(map, 0.02);
+  // The plain fits lean towards the beams by about two degrees; the corrected ones hardly.
+  EXPECT_GT(std::abs(plain), 0.02) << "plain " << plain;
+  EXPECT_LT(std::abs(corrected), 0.3 * std::abs(plain))
+      << "plain " << plain << " corrected " << corrected;
+}
+
+TEST(CorrespondenceTest, RangeNoiseCorrectionNeedsTheBeams) {
+  const GroundScans scans = ScanGroundAlongLines(0.03, 8);
+  const VoxelMap map = MapOfGroundScans(scans, /*keep_beams=*/false);
+  VoxelMapParams params = MapParams();
+  params.keep_beams = true;
+  VoxelMap no_origin(params);  // beams kept, but none known
+  for (const auto& pts : scans.points) no_origin.Insert(pts);
+  CorrespondenceParams corrected;
+  corrected.range_sigma = 0.03;
+  for (const VoxelMap* m : std::array<const VoxelMap*, 2>{&map, &no_origin}) {
+    const CorrespondenceSearch plain_search(*m, CorrespondenceParams());
+    const CorrespondenceSearch corrected_search(*m, corrected);
+    for (double x = 9.0; x <= 12.0; x += 0.25) {
+      PlaneTarget a, b;
+      const Vector3d q(x, 0.3, 0.0);
+      ASSERT_EQ(plain_search.FindPlane(q, &a), corrected_search.FindPlane(q, &b));
+      EXPECT_EQ(a.normal, b.normal);  // to the bit: the plain fit stands
+      EXPECT_EQ(a.offset, b.offset);
+    }
+  }
+  CorrespondenceParams bad;
+  bad.range_sigma = -0.01;
+  EXPECT_THROW(CorrespondenceSearch(map, bad), MappingError);
+  bad.range_sigma = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(CorrespondenceSearch(map, bad), MappingError);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mapping/direction_code.h"
 #include "mapping/mapping_error.h"
 #include "test/mapping/scenes.h"
 
@@ -468,6 +469,77 @@ TEST(VoxelMapTest, MemoryGrowsWithTheVoxelsUsedUpToTheCapacity) {
   }
   EXPECT_EQ(map.size(), 1000u);
   EXPECT_LE(map.MemoryBytes(), map.ReservedBytes() + scratch);
+}
+
+TEST(DirectionCodeTest, RoundTripsEveryDirectionWithinAFewThousandthsOfADegree) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Vector3d> dirs = {Vector3d::UnitX(),  Vector3d::UnitY(),     Vector3d::UnitZ(),
+                                -Vector3d::UnitX(), -Vector3d::UnitY(),    -Vector3d::UnitZ(),
+                                Vector3d(1, 1, 0),  Vector3d(-1, 1, -1e-9)};
+  for (int i = 0; i < 20000; ++i) dirs.push_back(Vector3d(g(rng), g(rng), g(rng)));
+  double worst = 0.0;
+  for (const Vector3d& d : dirs) {
+    const std::uint32_t code = EncodeDirection(5.0 * d);
+    ASSERT_NE(code, kUnknownDirection);
+    Vector3d back;
+    ASSERT_TRUE(DecodeDirection(code, &back));
+    EXPECT_NEAR(back.norm(), 1.0, 1e-12);
+    worst = std::max(worst, std::acos(std::min(1.0, back.dot(d.normalized()))));
+  }
+  EXPECT_LT(worst * 180.0 / M_PI, 0.01);
+  Vector3d unused;
+  EXPECT_EQ(EncodeDirection(Vector3d::Zero()), kUnknownDirection);
+  EXPECT_EQ(EncodeDirection(Vector3d(std::nan(""), 0, 1)), kUnknownDirection);
+  EXPECT_FALSE(DecodeDirection(kUnknownDirection, &unused));
+}
+
+TEST(VoxelMapTest, KeepsEachPointsBeamFromTheOriginItWasMeasuredFrom) {
+  VoxelMapParams params = SmallParams();
+  params.keep_beams = true;
+  VoxelMap map(params);
+  const Vector3d origin(-3.0, 1.0, 2.0);
+  const std::vector<Vector3d> pts = PointsInVoxel(Vector3d::Zero(), 8, 5);
+  map.Insert(pts, origin, RangeTrade::kRefused);
+  const std::vector<Vector3d> later = PointsInVoxel(Vector3d::Zero(), 4, 6);
+  map.Insert(later);  // no origin: no beam
+  VoxelKey key;
+  ASSERT_TRUE(map.KeyOfPoint(pts[0], &key));
+  const VoxelMap::Points stored = map.FindPoints(key);
+  ASSERT_EQ(stored.count, 12);
+  ASSERT_NE(stored.beams, nullptr);
+  for (int i = 0; i < stored.count; ++i) {
+    Vector3d u;
+    if (i >= 8) {
+      EXPECT_EQ(stored.beams[i], kUnknownDirection);
+      continue;
+    }
+    ASSERT_TRUE(DecodeDirection(stored.beams[i], &u));
+    const Vector3d p = map.Find(key)->Point(i);
+    EXPECT_GT(u.dot((p - origin).normalized()), std::cos(0.01 * M_PI / 180.0));
+  }
+  // Four bytes a point more than a map without them; a map without them holds none.
+  VoxelMap plain(SmallParams());
+  EXPECT_EQ(map.BytesPerVoxel(),
+            plain.BytesPerVoxel() + params.max_points_per_voxel * sizeof(std::uint32_t));
+  plain.Insert(pts, origin);
+  EXPECT_EQ(plain.FindPoints(key).beams, nullptr);
+}
+
+TEST(VoxelMapTest, AnOriginWithoutTradeKeepsAFullVoxelAsItIs) {
+  VoxelMapParams params = SmallParams();
+  params.replace_range_ratio = 2.0;
+  params.max_points_per_voxel = 4;
+  params.min_points_for_covariance = 3;
+  VoxelMap map(params);
+  const std::vector<Vector3d> first = PointsInVoxel(Vector3d::Zero(), 4, 1);
+  map.Insert(first, Vector3d(40.0, 0.0, 0.0));  // measured from 40 m
+  const std::vector<Vector3d> near = PointsInVoxel(Vector3d::Zero(), 4, 2);
+  const InsertStats refused = map.Insert(near, Vector3d(1.0, 0.0, 0.0), RangeTrade::kRefused);
+  EXPECT_EQ(refused.points_replacing, 0);
+  EXPECT_EQ(refused.points_capped, 4);
+  const InsertStats allowed = map.Insert(near, Vector3d(1.0, 0.0, 0.0));
+  EXPECT_EQ(allowed.points_replacing, 4);
 }
 
 }  // namespace
