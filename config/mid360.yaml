@@ -90,9 +90,10 @@ correspondence:
   plane_radius: 0.5              # m
   plane_max_residual: 0.1        # m
   plane_max_voxel_angle_deg: 0.0 # the fit must agree this close with its voxel's plane (0: off)
-  range_sigma: 0.02              # m, the LiDAR's range noise (Mid-360: 2 cm, 1 sigma): plane fits
+  range_sigma: 0.0               # m, the LiDAR's range noise (Mid-360: 2 cm, 1 sigma): plane fits
                                  # take it out of their neighbours' scatter, along each
-                                 # one's beam (0: off; docs/results.md)
+                                 # one's beam. 0: off, as measured for the Mid-360 (it loses
+                                 # the mixed loop on three seeds; docs/results.md)
 
 estimator:
   mode: full                     # baseline | angle | full (the paper's ablation)

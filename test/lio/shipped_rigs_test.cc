@@ -133,14 +133,14 @@ TEST(ShippedRigs, TheVlp16ConfigDropsReturnsRoughAlongTheRings) {
   EXPECT_GT(with_filter, 0.3);             // the ground, the trunks and the walls stay
 }
 
-// Each shipped config's plane fits correct for its LiDAR's range noise: the figure the
-// simulator draws that sensor's noise with, the datasheet's (correspondence.range_sigma).
-TEST(ShippedRigs, EachConfigCorrectsForItsLidarsRangeNoise) {
+// The Avia's and the VLP-16's configs correct their plane fits for the LiDAR's range noise:
+// the figure the simulator draws that sensor's noise with, the datasheet's
+// (correspondence.range_sigma). The Mid-360's does not (measured to lose there).
+TEST(ShippedRigs, TheAviaAndVlp16ConfigsCorrectForTheirLidarsRangeNoise) {
   const std::vector<std::pair<const char*, const char*>> configs = {
       {"config/sim_avia.yaml", "avia"},
       {"config/avia.yaml", "avia"},
       {"config/botanic_garden_avia.yaml", "avia"},
-      {"config/mid360.yaml", "mid360"},
       {"config/velodyne.yaml", "vlp16"},
       {"config/botanic_garden_vlp16.yaml", "vlp16"}};
   for (const auto& [file, lidar] : configs) {
@@ -149,6 +149,9 @@ TEST(ShippedRigs, EachConfigCorrectsForItsLidarsRangeNoise) {
         << file;
     EXPECT_TRUE(MapParams(config.odometry).keep_beams) << file;
   }
+  const Config mid360 = LoadShippedConfig("config/mid360.yaml");
+  EXPECT_EQ(mid360.odometry.correspondence.range_sigma, 0.0);
+  EXPECT_FALSE(MapParams(mid360.odometry).keep_beams);
 }
 
 }  // namespace
