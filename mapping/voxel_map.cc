@@ -241,7 +241,8 @@ void VoxelMap::AddPoints(int slot, int begin, int end, const std::vector<Eigen::
     }
     const float range =
         ranged ? static_cast<float>((p - *origin).norm()) : std::numeric_limits<float>::infinity();
-    const std::uint32_t beam = origin != nullptr ? EncodeDirection(p - *origin) : kUnknownDirection;
+    const std::uint32_t beam =
+        params_.keep_beams && origin != nullptr ? EncodeDirection(p - *origin) : kUnknownDirection;
     if (v.full()) {
       if (ReplaceFarthest(slot, offset, range, beam)) {
         ++replaced;
