@@ -49,7 +49,7 @@ def parse_args():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--suite", default="default",
-                   help="a suite of config/suites (default, degeneracy) or a suite file")
+                   help="a suite of config/suites (default, degeneracy, seeds, stops) or a suite file")
     p.add_argument("--sequences", default="", help="comma-separated subset (empty: all)")
     p.add_argument("--modes", default="baseline,angle,full", help="comma-separated modes")
     p.add_argument("--repeat", type=int, default=5,

@@ -142,7 +142,12 @@ zero_velocity:                   # zero-velocity updates while the IMU shows the
   max_acc_std: 0.05              # m/s^2 over the scan, every axis
   max_gyro_std: 0.01             # rad/s over the scan, every axis
   max_gyro_rate: 0.01            # rad/s, |mean angular rate - gyroscope bias|
-  max_gravity_deviation: 0.1     # m/s^2, | |mean specific force| - gravity |
+  max_gravity_deviation: 0.1     # m/s^2, mean specific force less rest's at the state's
+                                 # attitude and bias, along gravity (a still start
+                                 # leaves the bias along it unresolved) ...
+  max_horizontal_deviation: 0.05 # m/s^2, ... and across it (a change of speed shows there)
+  max_speed: 0.2                 # m/s, the state's speed, predicted by the IMU (the IMU alone
+                                 # cannot tell rest from a smooth drive at constant speed)
   min_samples: 8                 # IMU samples a scan needs to be called still
   velocity_sigma: 0.005          # m/s, the zero-velocity factor's standard deviation
 

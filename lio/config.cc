@@ -178,6 +178,8 @@ void ReadEstimator(YamlReader& r, OdometryParams* p) {
   r.Read("zero_velocity.max_gyro_std", &z.max_gyro_std);
   r.Read("zero_velocity.max_gyro_rate", &z.max_gyro_rate);
   r.Read("zero_velocity.max_gravity_deviation", &z.max_gravity_deviation);
+  r.Read("zero_velocity.max_horizontal_deviation", &z.max_horizontal_deviation);
+  r.Read("zero_velocity.max_speed", &z.max_speed);
   r.Read("zero_velocity.min_samples", &z.min_samples);
   r.Read("zero_velocity.velocity_sigma", &z.velocity_sigma);
   r.Read("estimator.init_gyro_bias_sigma", &e.init_gyro_bias_sigma);
@@ -429,6 +431,8 @@ void CheckAdaptationRanges(const RangeCheck& k, const OdometryParams& p) {
   k.Positive("zero_velocity.max_gyro_std", z.max_gyro_std);
   k.Positive("zero_velocity.max_gyro_rate", z.max_gyro_rate);
   k.Positive("zero_velocity.max_gravity_deviation", z.max_gravity_deviation);
+  k.Positive("zero_velocity.max_horizontal_deviation", z.max_horizontal_deviation);
+  k.Positive("zero_velocity.max_speed", z.max_speed);
   k.AtLeast("zero_velocity.min_samples", z.min_samples, 2);
   k.Positive("zero_velocity.velocity_sigma", z.velocity_sigma);
   k.Within("imu_trust.weak_acc_noise_scale", p.imu_trust.weak_acc_noise_scale, 1e-3, 1.0);

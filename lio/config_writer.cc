@@ -146,6 +146,8 @@ void WriteZeroVelocity(const ZeroVelocityParams& z, Writer* w) {
   w->Put("zero_velocity.max_gyro_std", z.max_gyro_std);
   w->Put("zero_velocity.max_gyro_rate", z.max_gyro_rate);
   w->Put("zero_velocity.max_gravity_deviation", z.max_gravity_deviation);
+  w->Put("zero_velocity.max_horizontal_deviation", z.max_horizontal_deviation);
+  w->Put("zero_velocity.max_speed", z.max_speed);
   w->Put("zero_velocity.min_samples", z.min_samples);
   w->Put("zero_velocity.velocity_sigma", z.velocity_sigma);
 }

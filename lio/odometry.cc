@@ -386,9 +386,10 @@ Estimate Odometry::ProcessScan(const LidarScan& scan) {
   const ImuPropagation motion(latest, imu, scan.time_end, params_.imu, estimator_.Gravity(),
                               ImuTrustShape(latest));
   if (params_.zero_velocity.enabled) {
-    e.still = TestStillness(imu, latest.time, scan.time_end, latest.bias_gyro, params_.imu.gravity,
-                            params_.zero_velocity)
-                  .still;
+    e.still =
+        TestStillness(imu, latest.time, scan.time_end,
+                      RestReadingOf(motion.end(), estimator_.Gravity()), params_.zero_velocity)
+            .still;
   }
   const std::vector<Eigen::Vector3d> points =
       UndistortedPoints(scan, motion, params_.preprocess, params_.T_imu_lidar, pool_.get());

@@ -23,13 +23,22 @@ void Validate(const ZeroVelocityParams& params) {
   RequirePositive(params.max_gyro_std, "max_gyro_std");
   RequirePositive(params.max_gyro_rate, "max_gyro_rate");
   RequirePositive(params.max_gravity_deviation, "max_gravity_deviation");
+  RequirePositive(params.max_horizontal_deviation, "max_horizontal_deviation");
+  RequirePositive(params.max_speed, "max_speed");
   RequirePositive(params.velocity_sigma, "velocity_sigma");
   if (params.min_samples < 2) throw std::invalid_argument("zero_velocity.min_samples must be >= 2");
 }
 
+RestReading RestReadingOf(const NavState& state, const Eigen::Vector3d& gravity_world) {
+  RestReading r;
+  r.gyro = state.bias_gyro;
+  r.specific_force = state.q_world_imu.conjugate() * (-gravity_world) + state.bias_acc;
+  r.speed = state.v_world.norm();
+  return r;
+}
+
 StillnessTest TestStillness(const std::vector<ImuSample>& samples, double t0, double t1,
-                            const Eigen::Vector3d& gyro_bias, double gravity,
-                            const ZeroVelocityParams& params) {
+                            const RestReading& rest, const ZeroVelocityParams& params) {
   // The samples are in time order (Odometry::ImuCovering's).
   const auto by_time = [](const ImuSample& s, double t) { return s.time < t; };
   const auto begin = std::lower_bound(samples.begin(), samples.end(), t0, by_time);
@@ -41,11 +50,16 @@ StillnessTest TestStillness(const std::vector<ImuSample>& samples, double t0, do
   const ImuStats s = ImuStatsOf(begin, end);
   out.acc_std = s.acc_std.maxCoeff();
   out.gyro_std = s.gyro_std.maxCoeff();
-  out.gyro_rate = (s.gyro_mean - gyro_bias).norm();
-  out.gravity_deviation = std::abs(s.acc_mean.norm() - gravity);
+  out.gyro_rate = (s.gyro_mean - rest.gyro).norm();
+  const Eigen::Vector3d up = rest.specific_force.normalized();
+  const Eigen::Vector3d deviation = s.acc_mean - rest.specific_force;
+  out.gravity_deviation = std::abs(deviation.dot(up));
+  out.horizontal_deviation = (deviation - deviation.dot(up) * up).norm();
   out.still = out.acc_std < params.max_acc_std && out.gyro_std < params.max_gyro_std &&
               out.gyro_rate < params.max_gyro_rate &&
-              out.gravity_deviation < params.max_gravity_deviation;
+              out.gravity_deviation < params.max_gravity_deviation &&
+              out.horizontal_deviation < params.max_horizontal_deviation &&
+              rest.speed < params.max_speed;
   return out;
 }
 

@@ -154,14 +154,13 @@ TEST(DegeneracySuite, StopPairDiffersOnlyByTheStop) {
   EXPECT_DOUBLE_EQ(with.duration - without.duration, a.stops[0].duration + a.accel_duration);
 }
 
-// The seeds suite (config/suites/seeds.yaml) repeats sequences of the other two with other
-// noise seeds: each entry is its original but for name, seed and why, and every seed is new.
-TEST(SeedsSuite, EachEntryIsItsOriginalWithAnotherSeed) {
-  const Suite seeds = LoadSuite("seeds", ConfigDir());
+// Each entry of `name` (a suite of repeats) is its original in the default or the study suite
+// but for name, seed and why; every seed is new and the stretches are the original's.
+void ExpectEachEntryIsItsOriginalWithAnotherSeed(const std::string& name) {
+  const Suite repeats = LoadSuite(name, ConfigDir());
   const Suite defaults = LoadSuite("default", ConfigDir());
   const Suite study = LoadSuite("degeneracy", ConfigDir());
-  ASSERT_GE(seeds.sequences.size(), 9u);
-  for (const SequenceSpec& s : seeds.sequences) {
+  for (const SequenceSpec& s : repeats.sequences) {
     SCOPED_TRACE(s.name);
     const std::string original = s.name.substr(0, s.name.rfind("_s"));
     const bool in_default = std::any_of(defaults.sequences.begin(), defaults.sequences.end(),
@@ -177,9 +176,29 @@ TEST(SeedsSuite, EachEntryIsItsOriginalWithAnotherSeed) {
     EXPECT_NE(s.seed, o.seed);
     EXPECT_FALSE(s.why.empty());
     if (study.stretches.count(original)) {
-      ASSERT_TRUE(seeds.stretches.count(s.name));
-      EXPECT_EQ(seeds.stretches.at(s.name).size(), study.stretches.at(original).size());
+      ASSERT_TRUE(repeats.stretches.count(s.name));
+      EXPECT_EQ(repeats.stretches.at(s.name).size(), study.stretches.at(original).size());
     }
+  }
+}
+
+// The seeds suite (config/suites/seeds.yaml) repeats sequences of the other two with other
+// noise seeds.
+TEST(SeedsSuite, EachEntryIsItsOriginalWithAnotherSeed) {
+  ASSERT_GE(LoadSuite("seeds", ConfigDir()).sequences.size(), 9u);
+  ExpectEachEntryIsItsOriginalWithAnotherSeed("seeds");
+}
+
+// The stops suite (config/suites/stops.yaml): the tunnel with and without its stop, each seed
+// in both, so that every stop has its reference.
+TEST(StopsSuite, EachSeedHasTheStopAndItsReference) {
+  const Suite stops = LoadSuite("stops", ConfigDir());
+  ASSERT_EQ(stops.sequences.size(), 6u);
+  ExpectEachEntryIsItsOriginalWithAnotherSeed("stops");
+  for (const int seed : {101, 102, 103}) {
+    const std::string suffix = "_s" + std::to_string(seed);
+    EXPECT_EQ(FindSequence(stops, "tunnel_stop" + suffix).seed, seed);
+    EXPECT_EQ(FindSequence(stops, "tunnel_nostop" + suffix).seed, seed);
   }
 }
 
