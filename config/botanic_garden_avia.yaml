@@ -136,6 +136,10 @@ weak_directions:                 # translation the scan's LiDAR residuals hardly
   max_condition: 100.0           # weak: an eigenvalue of H_tt below lambda_max / this
   release_condition: 10.0        # a masked direction stays masked until its information
                                  # exceeds lambda_max / this
+  max_noise_share: 0.0           # also masked, whatever `enabled` says: the weakest direction
+                                 # when its plane fits' range noise alone would give this
+                                 # share of its information or more (a blank wall, which
+                                 # kappa does not see); 0: off
 
 zero_velocity:                   # zero-velocity updates while the IMU shows the platform still
   enabled: false                 # reported per scan in scans.csv (still)

@@ -172,6 +172,7 @@ void ReadEstimator(YamlReader& r, OdometryParams* p) {
   r.Read("weak_directions.enabled", &e.weak_directions.enabled);
   r.Read("weak_directions.max_condition", &e.weak_directions.max_condition);
   r.Read("weak_directions.release_condition", &e.weak_directions.release_condition);
+  r.Read("weak_directions.max_noise_share", &e.weak_directions.max_noise_share);
   ZeroVelocityParams& z = p->zero_velocity;
   r.Read("zero_velocity.enabled", &z.enabled);
   r.Read("zero_velocity.max_acc_std", &z.max_acc_std);
@@ -426,6 +427,9 @@ void CheckAdaptationRanges(const RangeCheck& k, const OdometryParams& p) {
   k.Rule("estimator.gicp_along_normal_planarity", e.gicp_along_normal_planarity, "a number",
          !std::isnan(e.gicp_along_normal_planarity));
   CheckWeakDirectionRanges(k, "weak_directions", e.weak_directions);
+  k.Rule(
+      "weak_directions.max_noise_share", e.weak_directions.max_noise_share, "finite and >= 0",
+      std::isfinite(e.weak_directions.max_noise_share) && e.weak_directions.max_noise_share >= 0.0);
   const ZeroVelocityParams& z = p.zero_velocity;
   k.Positive("zero_velocity.max_acc_std", z.max_acc_std);
   k.Positive("zero_velocity.max_gyro_std", z.max_gyro_std);

@@ -138,6 +138,7 @@ void WriteEstimator(const EstimatorParams& e, Writer* w) {
   w->Put("weak_directions.enabled", e.weak_directions.enabled);
   w->Put("weak_directions.max_condition", e.weak_directions.max_condition);
   w->Put("weak_directions.release_condition", e.weak_directions.release_condition);
+  w->Put("weak_directions.max_noise_share", e.weak_directions.max_noise_share);
 }
 
 void WriteZeroVelocity(const ZeroVelocityParams& z, Writer* w) {

@@ -341,6 +341,7 @@ void CopySolveReport(const SolveReport& report, Estimate* e) {
   e->angle = report.angle;
   e->solver_iterations = report.iterations;
   e->solver_ok = report.solver_ok;
+  e->noise_share = report.noise_share;
   e->timings.associate = report.associate_ms;
   e->timings.solve = report.solve_ms;
   e->timings.marginalize = report.marginalize_ms;

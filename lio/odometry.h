@@ -9,6 +9,7 @@
 
 #include <deque>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -58,6 +59,10 @@ struct Estimate {
   // How far the solve moved the position from the IMU's prediction (m); 0 for a scan the
   // LiDAR did not correct.
   double correction = 0.0;
+  // Along the translation direction the LiDAR constrains least, the share of its information
+  // that its plane fits' range noise alone would give (SolveReport::noise_share); NaN where
+  // unknown.
+  double noise_share = std::numeric_limits<double>::quiet_NaN();
   // The world gravity the IMU is integrated under (estimator.estimate_gravity tilts it).
   Eigen::Vector3d gravity_world = Eigen::Vector3d::Zero();
   bool has_degeneracy = false;  // the report below is meaningful

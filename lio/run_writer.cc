@@ -143,7 +143,7 @@ std::string RunWriter::CsvHeader() {
          degeneracy::ScanReportCsvHeader() +
          ",t_undistort_ms,t_preprocess_ms,t_associate_ms,t_solve_ms,t_degeneracy_ms,t_map_ms,"
          "t_marginalize_ms,t_total_ms,warnings,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz,reset,still,"
-         "weak_directions,gravity_tilt_deg,correction_m";
+         "weak_directions,gravity_tilt_deg,correction_m,noise_share";
 }
 
 std::string RunWriter::CsvRow(const Estimate& e) {
@@ -168,7 +168,8 @@ std::string RunWriter::CsvRow(const Estimate& e) {
     ss << ',' << Fixed(v->x(), 6) << ',' << Fixed(v->y(), 6) << ',' << Fixed(v->z(), 6);
   }
   ss << ',' << ToString(e.reset) << ',' << e.still << ',' << e.weak_directions << ','
-     << Fixed(GravityTiltDeg(e.gravity_world), 4) << ',' << Fixed(e.correction, 6);
+     << Fixed(GravityTiltDeg(e.gravity_world), 4) << ',' << Fixed(e.correction, 6) << ',';
+  if (std::isfinite(e.noise_share)) ss << Fixed(e.noise_share, 4);  // else empty: unknown
   return ss.str();
 }
 

@@ -2,9 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <ceres/ceres.h>
+#include <Eigen/Eigenvalues>
 
 #include "core/pose.h"
 #include "factors/marginalization_info.h"
@@ -74,6 +76,12 @@ struct SlidingWindowEstimator::LidarTerms {
   std::vector<factors::PointToPlaneTerm> point_to_plane;
   std::vector<factors::AngleTerm> angle;
   std::vector<factors::AngleCrossTerm> angle_cross;
+  // The sum of the point-to-plane terms' information that their fits' range noise alone
+  // would give, translation block (SolveReport::noise_share).
+  Eigen::Matrix3d noise_information = Eigen::Matrix3d::Zero();
+  // And the information they give, translation block (sum of w^2 n n^T, without a robust
+  // loss's weights).
+  Eigen::Matrix3d plane_information = Eigen::Matrix3d::Zero();
 
   struct Block {
     std::unique_ptr<ceres::CostFunction> cost;
@@ -293,7 +301,10 @@ struct SlidingWindowEstimator::TermLists {
   std::vector<factors::PointToPlaneTerm> point_to_plane;
   std::vector<factors::AngleTerm> angle;
   std::vector<factors::AngleCrossTerm> angle_cross;
+  Eigen::Matrix3d noise_information = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d plane_information = Eigen::Matrix3d::Zero();
 
+  // In chunk order, so that the sums do not depend on the thread count.
   void AppendTo(LidarTerms* terms) const {
     const auto append = [](const auto& from, auto* to) {
       to->insert(to->end(), from.begin(), from.end());
@@ -302,6 +313,8 @@ struct SlidingWindowEstimator::TermLists {
     append(point_to_plane, &terms->point_to_plane);
     append(angle, &terms->angle);
     append(angle_cross, &terms->angle_cross);
+    terms->noise_information += noise_information;
+    terms->plane_information += plane_information;
   }
 };
 
@@ -359,6 +372,10 @@ void SlidingWindowEstimator::AssociateRange(const BodyScan& scan,
         continue;
       }
       if (e.use_point_to_plane) {
+        terms->noise_information +=
+            e.point_to_plane_weight * e.point_to_plane_weight * plane.normal_noise;
+        terms->plane_information += e.point_to_plane_weight * e.point_to_plane_weight *
+                                    plane.normal * plane.normal.transpose();
         terms->point_to_plane.push_back(factors::PointToPlaneTerm::Create(
             p, plane.normal, plane.centroid, e.point_to_plane_weight));
       }
@@ -434,6 +451,7 @@ bool SlidingWindowEstimator::Solve(State* newest, LidarTerms* terms, bool last_r
     report->hessian =
         factors::ComputeLidarHessian(problem, newest->pose, terms->ids, DegeneracyHessianOptions());
     terms->mask->active = !report->weak_directions.empty();
+    report->noise_share = NoiseShare(terms->plane_information, terms->noise_information);
     report->hessian_ms += MsSince(t0);
   }
   return converged;
@@ -520,16 +538,22 @@ void SlidingWindowEstimator::MaskWeakDirections(ceres::Problem* problem, State* 
   report->weak_directions.clear();
   terms->mask->active = false;
   const WeakDirectionParams& w = params_.estimator.weak_directions;
-  if (!w.enabled) return;
-  // Every residual the solve uses, GICP included: what the mask must remove is what they say.
-  factors::LidarHessianOptions h;
-  h.use_gicp = true;
-  h.use_angle = false;  // rotation only: no information on translation
-  h.apply_loss = true;
-  const factors::LidarHessian H =
-      factors::ComputeLidarHessian(*problem, newest->pose, terms->ids, h);
-  report->weak_directions =
-      WeakTranslationDirections(H.hessian.block<3, 3>(kPos, kPos), masked_directions_, w);
+  if (!w.enabled && !(w.max_noise_share > 0.0)) return;
+  if (w.enabled) {
+    // Every residual the solve uses, GICP included: what the mask must remove is what they say.
+    factors::LidarHessianOptions h;
+    h.use_gicp = true;
+    h.use_angle = false;  // rotation only: no information on translation
+    h.apply_loss = true;
+    const factors::LidarHessian H =
+        factors::ComputeLidarHessian(*problem, newest->pose, terms->ids, h);
+    report->weak_directions =
+        WeakTranslationDirections(H.hessian.block<3, 3>(kPos, kPos), masked_directions_, w);
+  }
+  if (const std::optional<Eigen::Vector3d> d = NoiseWeakDirection(
+          terms->plane_information, terms->noise_information, masked_directions_, w)) {
+    AddDirection(*d, &report->weak_directions);
+  }
   terms->mask->Set(report->weak_directions, PosePosition(newest->pose));
 }
 

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <deque>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -51,6 +52,12 @@ struct SolveReport {
   // last round, world frame, weakest first.
   std::vector<Eigen::Vector3d> weak_directions;
   factors::LidarHessian hessian;  // of the last round, at the solution
+  // Along the translation direction the point-to-plane terms constrain least (the weakest of
+  // the Hessian's translation block), the share of their information that the range noise
+  // of their plane fits alone would give (PlaneTarget::normal_noise): near or above 1 the
+  // scene does not constrain it, whatever its condition number. NaN where unknown (no
+  // correspondence.range_sigma, no LiDAR terms).
+  double noise_share = std::numeric_limits<double>::quiet_NaN();
   double associate_ms = 0.0;
   double solve_ms = 0.0;
   double hessian_ms = 0.0;

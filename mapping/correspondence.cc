@@ -174,19 +174,21 @@ bool CorrespondenceSearch::FitPlane(const Eigen::Vector3d& p_world, PlaneTarget*
   *out = PlaneTarget();
   std::array<Eigen::Vector3d, kMaxPlaneNeighbors> pts;
   std::array<double, kMaxPlaneNeighbors> d2s;
-  std::array<std::uint32_t, kMaxPlaneNeighbors> beams;
+  std::array<std::uint32_t, kMaxPlaneNeighbors> codes;
   const int k = params_.plane_k;
   const bool correct = params_.range_sigma > 0.0;
   out->num_points =
-      FindNearest(p_world, k, params_.plane_radius, &pts, &d2s, correct ? &beams : nullptr);
+      FindNearest(p_world, k, params_.plane_radius, &pts, &d2s, correct ? &codes : nullptr);
   if (out->num_points < k) return false;
   MomentSums sums(pts[0]);
   for (int i = 0; i < k; ++i) sums.Add(pts[i]);
   const Eigen::Matrix3d covariance = sums.Covariance();
   const SurfaceShape shape = AnalyzeCovariance(covariance, /*fast=*/true);
   out->normal = shape.normal;
-  if (correct) {
+  Beams beams;
+  if (correct && DecodeBeams(codes, k, &beams)) {
     if (const auto n = NoiseCorrectedNormal(beams, k, covariance)) out->normal = *n;
+    out->normal_noise = NormalNoise(beams, k, shape, out->normal);
   }
   out->centroid = sums.Mean();
   out->offset = -out->normal.dot(out->centroid);
@@ -203,17 +205,38 @@ bool CorrespondenceSearch::FitPlane(const Eigen::Vector3d& p_world, PlaneTarget*
   return out->valid;
 }
 
+bool CorrespondenceSearch::DecodeBeams(const std::array<std::uint32_t, kMaxPlaneNeighbors>& codes,
+                                       int k, Beams* beams) {
+  for (int i = 0; i < k; ++i) {
+    if (!DecodeDirection(codes[i], &(*beams)[i])) return false;
+  }
+  return true;
+}
+
+Eigen::Matrix3d CorrespondenceSearch::NormalNoise(const Beams& beams, int k,
+                                                  const SurfaceShape& shape,
+                                                  const Eigen::Vector3d& normal) const {
+  // A total-least-squares normal moves along an in-plane axis e_j by sum_i (x_i . e_j) e_i /
+  // (k lambda_j) for noise e_i along it at the k points x_i (about their mean): variance
+  // sigma_n^2 / (k lambda_j). The noise along the normal is the range noise's share along it.
+  double along_normal = 0.0;
+  for (int i = 0; i < k; ++i) along_normal += beams[i].dot(normal) * beams[i].dot(normal);
+  const double sigma_n2 = params_.range_sigma * params_.range_sigma * along_normal / k;
+  Eigen::Matrix3d noise = Eigen::Matrix3d::Zero();
+  for (int j = 1; j <= 2; ++j) {
+    if (!(shape.eigenvalues(j) > 0.0)) return Eigen::Matrix3d::Zero();
+    const Eigen::Vector3d e = shape.eigenvectors.col(j);
+    noise += sigma_n2 / (k * shape.eigenvalues(j)) * e * e.transpose();
+  }
+  return noise;
+}
+
 std::optional<Eigen::Vector3d> CorrespondenceSearch::NoiseCorrectedNormal(
-    const std::array<std::uint32_t, kMaxPlaneNeighbors>& beams, int k,
-    const Eigen::Matrix3d& covariance) const {
+    const Beams& beams, int k, const Eigen::Matrix3d& covariance) const {
   // Independent noise e_i along the unit beams u_i adds, in expectation, (k - 1) / k^2 *
   // sigma^2 * sum u_i u_i^T to the scatter about the mean (the covariance divided by k).
   Eigen::Matrix3d noise = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < k; ++i) {
-    Eigen::Vector3d u;
-    if (!DecodeDirection(beams[i], &u)) return std::nullopt;
-    noise += u * u.transpose();
-  }
+  for (int i = 0; i < k; ++i) noise += beams[i] * beams[i].transpose();
   const double sigma2 = params_.range_sigma * params_.range_sigma;
   const double scale = sigma2 * (k - 1) / (static_cast<double>(k) * k);
   const SurfaceShape shape = AnalyzeCovariance(covariance - scale * noise, /*fast=*/true);

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "mapping/covariance.h"
 #include "mapping/voxel_map.h"
 
 namespace ealio::mapping {
@@ -64,6 +65,11 @@ struct PlaneTarget {
   double max_residual = 0.0;  // m, largest |n.q + offset| over the neighbours
   double planarity = 0.0;     // of the neighbours, see SurfaceShape::planarity
   int num_points = 0;         // neighbours found (plane_k when valid)
+  // E[dn dn^T]: what the LiDAR's range noise alone does to the fitted normal (across it, in
+  // the plane), sigma_n^2 / (k lambda_j) along each in-plane axis j of the neighbours'
+  // scatter, with sigma_n the noise along the normal. Zero where the noise or a neighbour's
+  // beam is unknown (correspondence.range_sigma 0, a map without beams).
+  Eigen::Matrix3d normal_noise = Eigen::Matrix3d::Zero();
 
   double SignedDistance(const Eigen::Vector3d& x) const { return normal.dot(x) + offset; }
 };
@@ -96,11 +102,17 @@ class CorrespondenceSearch {
 
  private:
   bool FitPlane(const Eigen::Vector3d& p_world, PlaneTarget* out) const;
-  // The normal of the k neighbours' scatter with their range noise taken out (range_sigma),
-  // or nothing when a neighbour's beam is unknown or the corrected scatter resolves no plane.
-  std::optional<Eigen::Vector3d> NoiseCorrectedNormal(
-      const std::array<std::uint32_t, kMaxPlaneNeighbors>& beams, int k,
-      const Eigen::Matrix3d& covariance) const;
+  using Beams = std::array<Eigen::Vector3d, kMaxPlaneNeighbors>;
+  // The unit beams of the first k codes; false when one is unknown.
+  static bool DecodeBeams(const std::array<std::uint32_t, kMaxPlaneNeighbors>& codes, int k,
+                          Beams* beams);
+  // The normal of the k neighbours' scatter with their range noise (range_sigma, along
+  // `beams`) taken out, or nothing when the corrected scatter resolves no plane.
+  std::optional<Eigen::Vector3d> NoiseCorrectedNormal(const Beams& beams, int k,
+                                                      const Eigen::Matrix3d& covariance) const;
+  // PlaneTarget::normal_noise of a fit with `normal` to the k neighbours of `shape`.
+  Eigen::Matrix3d NormalNoise(const Beams& beams, int k, const SurfaceShape& shape,
+                              const Eigen::Vector3d& normal) const;
   bool AgreesWithVoxel(const PlaneTarget& plane) const;
 
   const VoxelMap& map_;

@@ -72,6 +72,7 @@ TEST(RunWriter, RecordsRestartsAndTheState) {
     b.still = true;
     b.weak_directions = 2;
     b.correction = 0.0123;
+    b.noise_share = 1.25;
     b.gravity_world = Eigen::Vector3d(0.0, std::sin(0.01), -std::cos(0.01)) * 9.8;
     writer.Add(b);
     writer.WriteSummary("completed");
@@ -79,7 +80,7 @@ TEST(RunWriter, RecordsRestartsAndTheState) {
   const std::vector<std::string> lines = Lines(dir + "/scans.csv");
   ASSERT_EQ(lines.size(), 3u);
   const std::vector<std::string> header = Fields(lines[0]);
-  ASSERT_EQ(header.back(), "correction_m");
+  ASSERT_EQ(header.back(), "noise_share");
   for (int row : {1, 2}) EXPECT_EQ(Fields(lines[row]).size(), header.size()) << lines[row];
   const auto column = [&](const std::string& name) {
     return std::find(header.begin(), header.end(), name) - header.begin();
@@ -94,6 +95,8 @@ TEST(RunWriter, RecordsRestartsAndTheState) {
   EXPECT_EQ(std::stod(Fields(lines[1])[column("vx")]), 1.5);
   EXPECT_EQ(Fields(lines[2])[column("correction_m")], "0.012300");
   EXPECT_EQ(Fields(lines[1])[column("correction_m")], "0.000000");
+  EXPECT_EQ(Fields(lines[2])[column("noise_share")], "1.2500");
+  EXPECT_EQ(Fields(lines[1])[column("noise_share")], "");  // unknown
   const std::string summary = ReadFile(dir + "/summary.json");
   EXPECT_NE(summary.find("\"resets\": 1"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"reason\": \"imu_gap\""), std::string::npos) << summary;

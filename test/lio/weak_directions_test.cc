@@ -77,5 +77,35 @@ TEST(WeakDirections, AMaskedDirectionIsReleasedOnlyWhenWellObserved) {
   EXPECT_EQ(WeakTranslationDirections(tunnel, previous, p).size(), 1u);
 }
 
+// Facing a blank wall the translation along it has a modest condition number, but all its
+// information is what the fits' noise would give: weak by the noise share, not by kappa.
+TEST(WeakDirections, ADirectionWithNoMoreThanTheNoisesInformationIsWeak) {
+  WeakDirectionParams p;
+  p.max_noise_share = 1.0;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d H = Rotated({5000.0, 150000.0, 200000.0}, R);  // kappa 40
+  const Eigen::Matrix3d noise = Rotated({6000.0, 3000.0, 3000.0}, R);
+  EXPECT_TRUE(WeakTranslationDirections(H, Enabled()).empty());
+  Eigen::Vector3d d;
+  EXPECT_NEAR(NoiseShare(H, noise, &d), 1.2, 1e-9);
+  EXPECT_NEAR(std::abs(d.dot(R.col(0))), 1.0, 1e-9);
+  const auto weak = NoiseWeakDirection(H, noise, {}, p);
+  ASSERT_TRUE(weak.has_value());
+  EXPECT_NEAR(std::abs(weak->dot(R.col(0))), 1.0, 1e-9);
+  // Information above the noise's: not weak, unless it was and is still under twice it.
+  const Eigen::Matrix3d seen = Rotated({9000.0, 150000.0, 200000.0}, R);  // share 0.67
+  EXPECT_FALSE(NoiseWeakDirection(seen, noise, {}, p).has_value());
+  EXPECT_TRUE(NoiseWeakDirection(seen, noise, {*weak}, p).has_value());
+  const Eigen::Matrix3d released = Rotated({13000.0, 150000.0, 200000.0}, R);  // share 0.46
+  EXPECT_FALSE(NoiseWeakDirection(released, noise, {*weak}, p).has_value());
+  // Off, or the noise unknown: nothing.
+  EXPECT_FALSE(NoiseWeakDirection(H, noise, {}, WeakDirectionParams()).has_value());
+  EXPECT_FALSE(NoiseWeakDirection(H, Eigen::Matrix3d::Zero(), {}, p).has_value());
+  EXPECT_TRUE(std::isnan(NoiseShare(Eigen::Matrix3d::Zero(), noise)));
+  p.max_noise_share = -1.0;
+  EXPECT_THROW(Validate(p), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ealio::lio

@@ -351,5 +351,50 @@ TEST(CorrespondenceTest, RangeNoiseCorrectionNeedsTheBeams) {
   EXPECT_THROW(CorrespondenceSearch(map, bad), MappingError);
 }
 
+// A wall 10 m ahead, seen within 30 deg of head-on by a sensor moving along it, sampled at
+// random with range noise along the beams: the fitted normals spread across the wall's as
+// PlaneTarget::normal_noise predicts (0.12 against 0.10 rad^2 here: five neighbours a few
+// centimetres apart, each 2 cm off), and without the noise's figure nothing is predicted.
+TEST(CorrespondenceTest, NormalNoiseIsTheSpreadOfTheFittedNormals) {
+  const double sigma = 0.02;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::uniform_real_distribution<double> along(-3.0, 3.0), up(-1.0, 1.0), depth(6.0, 10.0);
+  VoxelMapParams params = MapParams();
+  params.keep_beams = true;
+  VoxelMap map(params);
+  for (int s = 0; s < 10; ++s) {
+    const Vector3d origin(0.0, 0.1 * s, 0.0);
+    std::vector<Vector3d> pts;
+    for (int i = 0; i < 400; ++i) {
+      const Vector3d ray = Vector3d(depth(rng), along(rng), up(rng)) - origin;
+      const Vector3d on_wall = origin + ray * (10.0 - origin.x()) / ray.x();
+      const Vector3d beam = (on_wall - origin).normalized();
+      pts.push_back(on_wall + noise(rng) * beam);
+    }
+    map.Insert(pts, origin, RangeTrade::kRefused);
+  }
+  CorrespondenceParams corrected;
+  corrected.range_sigma = sigma;
+  const CorrespondenceSearch search(map, corrected);
+  const CorrespondenceSearch blind(map, CorrespondenceParams());
+  double spread = 0.0, predicted = 0.0;
+  int n = 0;
+  for (double y = -2.0; y <= 2.0; y += 0.1) {
+    for (double z = -0.8; z <= 0.8; z += 0.1) {
+      PlaneTarget plane, plain;
+      if (!search.FindPlane(Vector3d(10.0, y, z), &plane)) continue;
+      ASSERT_TRUE(blind.FindPlane(Vector3d(10.0, y, z), &plain));
+      EXPECT_TRUE(plain.normal_noise.isZero(0.0));
+      spread += plane.normal.y() * plane.normal.y() + plane.normal.z() * plane.normal.z();
+      predicted += plane.normal_noise.trace();
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 500);
+  EXPECT_GT(spread / predicted, 0.5) << spread / n << " against " << predicted / n;
+  EXPECT_LT(spread / predicted, 2.0) << spread / n << " against " << predicted / n;
+}
+
 }  // namespace
 }  // namespace ealio::mapping
