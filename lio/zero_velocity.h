@@ -14,7 +14,6 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "core/types.h"
 
@@ -29,7 +28,7 @@ struct ZeroVelocityParams {
   double max_gyro_std = 0.01;  // rad/s
   // ... the mean angular rate less the gyroscope bias is below this ...
   double max_gyro_rate = 0.01;  // rad/s
-  // ... and the mean specific force is this close to the one rest would give (RestSpecificForce)
+  // ... and the mean specific force is this close to the one rest would give (RestReading)
   // along gravity (where a still start leaves the accelerometer bias unresolved) ...
   double max_gravity_deviation = 0.1;  // m/s^2
   // ... and across it, where a change of speed shows ...

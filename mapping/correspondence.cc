@@ -116,10 +116,11 @@ bool CorrespondenceSearch::FindGicpTarget(const Eigen::Vector3d& p_world, GicpTa
   return true;
 }
 
-int CorrespondenceSearch::FindNearest(const Eigen::Vector3d& p_world, int k, double radius,
-                                      std::array<Eigen::Vector3d, kMaxPlaneNeighbors>* points,
-                                      std::array<double, kMaxPlaneNeighbors>* d2s,
-                                      std::array<std::uint32_t, kMaxPlaneNeighbors>* beams) const {
+int CorrespondenceSearch::FindNearest(
+    const Eigen::Vector3d& p_world, int k, double radius,
+    std::array<Eigen::Vector3d, kMaxPlaneNeighbors>* points,
+    std::array<double, kMaxPlaneNeighbors>* d2s,
+    std::array<std::uint32_t, kMaxPlaneNeighbors>* beam_codes) const {
   const double size = map_.params().voxel_size;
   if (k < 1 || k > kMaxPlaneNeighbors || !(radius > 0.0) || radius > size) {
     throw MappingError(
@@ -157,12 +158,12 @@ int CorrespondenceSearch::FindNearest(const Eigen::Vector3d& p_world, int k, dou
       while (j > 0 && (*d2s)[j - 1] > d2) {
         (*d2s)[j] = (*d2s)[j - 1];
         (*points)[j] = (*points)[j - 1];
-        if (beams != nullptr) (*beams)[j] = (*beams)[j - 1];
+        if (beam_codes != nullptr) (*beam_codes)[j] = (*beam_codes)[j - 1];
         --j;
       }
       (*d2s)[j] = d2;
       (*points)[j] = q;
-      if (beams != nullptr) (*beams)[j] = v.beams ? v.beams[i] : kUnknownDirection;
+      if (beam_codes != nullptr) (*beam_codes)[j] = v.beams ? v.beams[i] : kUnknownDirection;
       if (found < k) ++found;
       if (found == k) worst = (*d2s)[k - 1];
     }

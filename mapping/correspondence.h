@@ -91,12 +91,12 @@ class CorrespondenceSearch {
   bool FindPlane(const Eigen::Vector3d& p_world, PlaneTarget* out) const;
 
   // The up-to-k nearest map points within `radius` (<= the voxel size) of p, nearest first,
-  // and, if `beams` is given, each one's beam direction (VoxelMap::Points::beams;
+  // and, if `beam_codes` is given, each one's beam direction (VoxelMap::Points::beams, encoded;
   // kUnknownDirection without keep_beams). Returns how many were found.
   int FindNearest(const Eigen::Vector3d& p_world, int k, double radius,
                   std::array<Eigen::Vector3d, kMaxPlaneNeighbors>* points,
                   std::array<double, kMaxPlaneNeighbors>* squared_distances,
-                  std::array<std::uint32_t, kMaxPlaneNeighbors>* beams = nullptr) const;
+                  std::array<std::uint32_t, kMaxPlaneNeighbors>* beam_codes = nullptr) const;
 
   const CorrespondenceParams& params() const { return params_; }
 
